@@ -19,7 +19,8 @@ Layouts recognised by themselves:
   on the output shaft (``operating.output_speed_hz``).
 * CWRU (Case Western Reserve University Bearing Data Center): ``XnnnDE_time`` (or
   ``Xnnn_DE_time``), ``..FE_time``, ``..BA_time``, ``XnnnRPM``. The shaft speed is RPM / 60.
-  The drive-end channel sits on an SKF 6205, the fan-end channel on an SKF 6203. The sampling
+  The drive-end channel sits on an SKF 6205, the fan-end channel on an SKF 6203; the
+  accelerations are in g. The sampling
   rate is not stored: it comes from CWRU's record number (:data:`CWRU_RECORDS`, from the
   variable name, else the last number of the file name), else from a ``12k``/``48k``/``normal``
   tag in the file name, else from the caller. The default channel is the faulty end's.
@@ -106,7 +107,7 @@ class Recording:
         The CWRU record, when the file is one of CWRU's.
     unit : str
         Unit of ``signal`` when the layout states it (``m/s^2`` for gearsim's files, ``g``
-        for MFPT's); empty when unknown.
+        for CWRU's and MFPT's); empty when unknown.
     tacho_revs_per_pulse : float
         Revolutions of the shaft carrying the bearing per pulse of ``tacho`` (gearsim: the
         tacho marks the output shaft, so the gear ratio for the input shaft's bearings) [-].
@@ -449,6 +450,7 @@ def _cwru(c: Container, path: Path, channel: str | None) -> list[Recording]:
                 shaft_source=f"{rpm_key} in the file" if shaft else "",
                 bearing_source=f"CWRU {'drive' if pos == 'DE' else 'fan'} end" if key else "",
                 record=record,
+                unit="g",
             )
         )
     return out
