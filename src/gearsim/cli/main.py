@@ -29,6 +29,7 @@ app = typer.Typer(
 _COMMAND_MODULES = (
     "gearsim.cli.simulate_cmd",
     "gearsim.cli.diagnose_cmd",
+    "gearsim.cli.compare_cmd",
     "gearsim.cli.bearings_cmd",
     "gearsim.cli.dataset_cmd",
     "gearsim.cli.reproduce_cmd",
