@@ -311,6 +311,7 @@ def _print_table(simulated: Path, measured: Path, sim: Any, meas: Any, r: Any) -
         typer.echo(
             f"{ln.label:<9} {ln.nominal_hz:10.2f} {ln.simulated_db:10.1f} {ln.measured_db:9.1f} "
             f"{ln.difference_db:+9.1f}"
+            + (f"  (also {', '.join(ln.shared_with)} within +-2 %)" if ln.shared_with else "")
         )
 
 

@@ -105,6 +105,10 @@ class LineProminence:
         Highest bin within +-:data:`SLIP` of it in each SES [Hz].
     simulated_db, measured_db : float
         That bin over the median of its neighbourhood, 20 log10 of the magnitude ratio [dB].
+    shared_with : tuple of str
+        Lines of the other fault families (their harmonics 1 to 5) inside the same search
+        window, which the prominence cannot tell apart: at the SKF 6205, 2xBPFI lies within
+        1 % of 3xBPFO.
     """
 
     label: str
@@ -113,6 +117,7 @@ class LineProminence:
     simulated_db: float
     measured_hz: float
     measured_db: float
+    shared_with: tuple[str, ...] = ()
 
     @property
     def difference_db(self) -> float:
@@ -237,6 +242,7 @@ class ComparisonResult:
                     "simulated_db": ln.simulated_db,
                     "measured_hz": ln.measured_hz,
                     "measured_db": ln.measured_db,
+                    "shared_with": list(ln.shared_with),
                 }
                 for ln in self.lines
             ],
@@ -351,6 +357,28 @@ def _prominence(ses: EnvelopeSpectrum, f_hz: float, shaft_hz: float) -> tuple[fl
     if not (floor > 0.0):
         return float(f[i]), math.nan
     return float(f[i]), float(20.0 * np.log10(max(mag[i], np.finfo(float).tiny) / floor))
+
+
+def _shared_lines(
+    label: str, f_hz: float, freqs: BearingFrequencies, half_hz: float
+) -> tuple[str, ...]:
+    """Harmonics 1-5 of the other fault families within ``half_hz`` of ``f_hz``."""
+    own = label.split("x")[-1]
+    fundamentals = {
+        "FTF": freqs.ftf_hz,
+        "BSF": freqs.bsf_hz,
+        "2xBSF": freqs.two_bsf_hz,
+        "BPFO": freqs.bpfo_hz,
+        "BPFI": freqs.bpfi_hz,
+    }
+    out = []
+    for name, f0 in fundamentals.items():
+        if name.split("x")[-1] == own:
+            continue  # BSF and 2xBSF are one family
+        for h in range(1, 6):
+            if abs(h * f0 - f_hz) <= half_hz:
+                out.append(name if h == 1 else f"{h}x{name}")
+    return tuple(out)
 
 
 def _line_table(freqs: BearingFrequencies) -> list[tuple[str, float]]:
@@ -505,7 +533,11 @@ def compare_recordings(
                 continue
             fa, pa = _prominence(sa.ses, f0, frequencies.shaft_hz)
             fb, pb = _prominence(sb.ses, f0, frequencies.shaft_hz)
-            lines.append(LineProminence(label, float(f0), fa, pa, fb, pb))
+            res = max(sa.ses.resolution_hz, sb.ses.resolution_hz)
+            shared: tuple[str, ...] = ()
+            if label not in ("shaft", "2x shaft"):
+                shared = _shared_lines(label, f0, frequencies, max(SLIP * f0, 1.5 * res))
+            lines.append(LineProminence(label, float(f0), fa, pa, fb, pb, shared))
     return ComparisonResult(
         simulated=sa,
         measured=sb,
