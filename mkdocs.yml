@@ -13,6 +13,7 @@ nav:
       - Mesh stiffness: mesh_stiffness.md
       - Extended faults: extended_faults.md
       - Diagnostics: diagnostics.md
+      - Simulated against measured: compare.md
       - Datasets: datasets.md
       - Reproduction of the paper: reproduction.md
       - Performance: performance.md
