@@ -75,6 +75,17 @@ def test_both_spectra_in_one_unit_and_the_fault_lines_named(result) -> None:
     assert ax.get_xlim()[1] == pytest.approx(3.3 * f.bpfi_hz)
 
 
+def test_a_chosen_envelope_band_is_shaded_on_the_psd(healthy_signal, faulty_signal) -> None:
+    from gearsim.diagnostics import compare_recordings
+
+    r = compare_recordings(faulty_signal, healthy_signal, FS_HZ, FS_HZ, band_hz=(2000, 4000))
+    ax = pc.plot_psd_overlay(r)
+    (band,) = [p for p in ax.patches if p.get_label() == "envelope band"]
+    assert band.get_x() == pytest.approx(2.0) and band.get_width() == pytest.approx(2.0)  # kHz
+    ax = pc.plot_psd_overlay(compare_recordings(faulty_signal, healthy_signal, FS_HZ, FS_HZ))
+    assert not [p for p in ax.patches if p.get_label() == "envelope band"]
+
+
 def test_fault_line_marks_stop_at_the_axis_end() -> None:
     from gearsim.diagnostics import bearing_preset
 

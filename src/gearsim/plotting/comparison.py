@@ -138,6 +138,11 @@ def plot_psd_overlay(
     hi = result.distance_range_hz[1]
     if hi < top:
         ax.axvspan(hi / 1e3, top / 1e3, color="0.9", zorder=0, label="beyond the distance range")
+    b_lo, b_hi = result.band_hz
+    if b_lo > 0.0 or b_hi < 0.5 * result.fs_hz:
+        ax.axvspan(
+            b_lo / 1e3, b_hi / 1e3, color="tab:orange", alpha=0.12, zorder=0, label="envelope band"
+        )
     if mark_lines and result.frequencies is not None:
         _mark_lines(ax, result.frequencies, top, 1e-3)
     ax.set_xlim(0, top / 1e3)
