@@ -23,7 +23,8 @@ and, until then, on a stand-in (figures not for the docs)::
 
 Each case takes a few seconds of simulation. ``--fault-bearing`` names the bearing that
 carries the spall and the sensor (default: the preset's ``fault.bearing``); every ``--set``
-is applied last, over the case's own settings.
+is applied last, over the case's own settings; ``--band LOW HIGH`` demodulates both envelope
+spectra in that band instead of the whole one.
 """
 
 from __future__ import annotations
@@ -69,9 +70,12 @@ def case_config(
 
     base = updated(preset(preset_name), parse_sets(sets))  # e.g. the bearing geometry first
     bearing = fault_bearing if fault_bearing is not None else base.fault.bearing
+    # The reference speed that turns the faulty bearing at SHAFT_HZ: on a geared rig bearings
+    # 1 and 2 turn with the input shaft (gear ratio z_gear / z_pinion), as gearsim.io reads it.
+    gears = getattr(base, "gears", None)
     ratio = 1.0
-    if bearing in (1, 2):  # bearings 1, 2 turn with the input shaft
-        ratio = base.gears.n_teeth_gear / base.gears.n_teeth_pinion
+    if bearing in (1, 2) and gears is not None:
+        ratio = gears.n_teeth_gear / gears.n_teeth_pinion
     changes: dict[str, Any] = {
         "operating.output_speed_hz": SHAFT_HZ / ratio,
         "operating.load_torque_nm": LOAD_W / (2.0 * math.pi * SHAFT_HZ / ratio),
@@ -120,6 +124,7 @@ def run_case(
         frequencies=meas.bearing.frequencies(meas.shaft_hz)  # type: ignore[union-attr]
         if meas.shaft_hz
         else None,
+        band_hz=None if args.band is None else tuple(args.band),
     )
     load = meas.record.load_hp if meas.record is not None else None
     other_load = f" ({load} HP: no 1 HP record)" if load is not None and load != 1 else ""
@@ -135,6 +140,10 @@ def main() -> None:
     ap.add_argument("--fault-bearing", type=int, default=None, help="1..4 (default the preset's)")
     ap.add_argument("--fs", type=float, default=48_000.0, help="simulated sampling rate [Hz]")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument(
+        "--band", type=float, nargs=2, metavar=("LOW", "HIGH"), default=None,
+        help="band both envelope spectra demodulate [Hz] (default the whole band)",
+    )  # fmt: skip
     ap.add_argument("--data", type=Path, default=None, help="the real recordings folder")
     ap.add_argument(
         "--out-dir", type=Path, default=Path(__file__).parents[1] / "docs" / "figures" / "compare"
