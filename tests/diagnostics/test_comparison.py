@@ -131,7 +131,7 @@ def test_resample_to_keeps_a_tone_and_its_rate() -> None:
     spec = np.abs(np.fft.rfft(y * np.hanning(y.size)))
     assert np.argmax(spec) * 12_000.0 / y.size == pytest.approx(500.0, abs=1.0)
     x = RNG.standard_normal(100)
-    assert resample_to(x, 10.0, 10.0) is not None and np.array_equal(resample_to(x, 10.0, 10.0), x)
+    np.testing.assert_array_equal(resample_to(x, 10.0, 10.0), x)  # equal rates: untouched
 
 
 def test_equal_length_and_full_length() -> None:
