@@ -130,6 +130,7 @@ def test_a_file_without_a_unit_needs_the_option(
         (["--band", "-5", "2000"], "--band: need 0 <= LOW < HIGH [Hz], got -5 2000"),
         (["--fs", "0"], "--fs must be finite and in (0, 1e+08] Hz, got 0"),
         (["--shaft-hz", "-1"], "--shaft-hz must be finite and in (0, inf) Hz, got -1"),
+        (["--shaft-hz", "2000"], "--shaft-hz 2000 Hz puts the fault lines (up to 1.083e+04 Hz)"),
         (["--bearing-type", "nosuch"], "--bearing-type: unknown bearing preset 'nosuch'"),
         (["--measured-unit", "mm/s"], "--measured-unit must be m/s^2 or g, got 'mm/s'"),
         (["--nperseg", "4"], "--nperseg must be a whole number >= 16 samples, got 4"),

@@ -166,6 +166,16 @@ def compare(
             f"sampling rate {common_fs:g} Hz), got {band[0]:g} {band[1]:g}"
         )
     frequencies, speed_note = _fault_frequencies(sim, meas, bearing_type, shaft_hz)
+    if frequencies is not None:
+        fastest = max(frequencies.bpfi_hz, frequencies.bpfo_hz, frequencies.two_bsf_hz)
+        if fastest >= 0.5 * common_fs:
+            top = frequencies.shaft_hz * 0.5 * common_fs / fastest
+            named = "--shaft-hz" if shaft_hz is not None else "the files' shaft speed"
+            fail(
+                f"{named} {frequencies.shaft_hz:g} Hz puts the fault lines (up to "
+                f"{fastest:.4g} Hz) above fs/2 = {0.5 * common_fs:g} Hz of the common rate; "
+                f"need --shaft-hz < {top:.4g} Hz"
+            )
     if speed_note:
         typer.echo(f"note: {speed_note}", err=True)
 
