@@ -10,6 +10,7 @@ nav:
   - Home: index.md
   - Guides:
       - The model: model.md
+      - "Machines: presets and your own": rigs.md
       - Mesh stiffness: mesh_stiffness.md
       - Extended faults: extended_faults.md
       - Diagnostics: diagnostics.md

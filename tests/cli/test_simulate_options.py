@@ -98,7 +98,7 @@ def test_old_option_names_still_work(runner, tmp_path):
 BAD = [
     (["--fault-bearing", "3"], "--fault-bearing: there is no fault"),
     (["--fault-width-mm", "0.5"], "--fault-width-mm: there is no fault"),
-    (["--bearing", "3", "--fault", "outer"], "--fault-bearing 1..4"),
+    (["--bearing", "3", "--fault", "outer"], "--fault-bearing NAME"),
     (["--n-samples", "1000", "--duration-s", "1"], "not both"),
     (["--set", "fault.kind"], "--set: expected PATH=VALUE"),
     (["--set", "fault.widht_m=1e-3"], "fault.widht_m: unknown field; did you mean width_m?"),

@@ -21,6 +21,7 @@ import pydantic
 import pytest
 
 from gearsim.config import ConfigError, config_from_dict, preset
+from gearsim.config import gearbox, machine
 from gearsim.config import models as m
 
 #: (model, field): {"ge" | "gt": lower, "le" | "lt": upper}; a tuple field's bounds hold for
@@ -105,6 +106,38 @@ BOUNDS: dict[tuple[str, str], dict[str, float]] = {
     ("ToothFaultConfig", "width_fraction"): {"gt": 0, "le": 1},
     ("ToothFaultConfig", "position_fraction"): {"ge": 0, "le": 1},
     ("ToothFaultConfig", "crack_angle_deg"): {"gt": 0, "lt": 90},
+    ("BodyConfig", "mass_kg"): {"gt": 0},
+    ("BodyConfig", "bearings"): {"ge": 1},
+    ("BodyConfig", "shaft_stiffness_n_per_m"): {"gt": 0},
+    ("BodyConfig", "damping_ratio"): {"ge": 0, "le": 1},
+    ("BodyConfig", "unbalance_kg_m"): {"ge": 0, "le": 1.0},
+    ("MachineBearingConfig", "radial_load_n"): {"ge": 0, "le": 1e6},
+    ("MachineConfig", "gravity_m_s2"): {"ge": 0, "le": 100},
+    ("ShaftConfig", "speed_ratio"): {"ge": -100, "le": 100},
+    ("StationConfig", "inertia_kg_m2"): {"gt": 0},
+    ("TorsionalLinkConfig", "stiffness_nm_per_rad"): {"gt": 0},
+    ("TorsionalLinkConfig", "damping_nm_s_per_rad"): {"ge": 0},
+    ("TorsionalLinkConfig", "damping_ratio"): {"ge": 0, "le": 1},
+}
+
+#: The required fields of a machine's parts, for a section that is valid on its own.
+_STATION = {"name": "rotor", "inertia_kg_m2": 0.01}
+_BODY = {"station": "rotor", "mass_kg": 5.0, "bearings": (1, 2), "shaft_stiffness_n_per_m": 5e7}
+REQUIRED: dict[str, dict[str, object]] = {
+    "BodyConfig": _BODY,
+    "MachineBearingConfig": {"name": "DE", "shaft": "motor"},
+    "MachineConfig": {
+        "name": "m",
+        "reference_shaft": "motor",
+        "shafts": ({"name": "motor", "stations": (_STATION,)},),
+        "bodies": (_BODY,),
+        "bearings": ({"name": "DE", "shaft": "motor"}, {"name": "FE", "shaft": "motor"}),
+        "drive_station": "rotor",
+        "load_station": "rotor",
+    },
+    "ShaftConfig": {"name": "motor", "stations": (_STATION,)},
+    "StationConfig": _STATION,
+    "TorsionalLinkConfig": {"stiffness_nm_per_rad": 1.0},
 }
 
 #: Other fields a value needs beside it to be valid on its own (the section's own rules).
@@ -152,11 +185,11 @@ def _declared(annotation: object, found: dict[str, float]) -> None:
 
 def _declared_bounds() -> dict[tuple[str, str], dict[str, float]]:
     out = {}
-    for name in dir(m):
-        cls = getattr(m, name)
+    for module, name in [(mod, n) for mod in (m, gearbox, machine) for n in dir(mod)]:
+        cls = getattr(module, name)
         if not (isinstance(cls, type) and issubclass(cls, pydantic.BaseModel)):
             continue
-        if cls.__module__ != m.__name__:
+        if cls.__module__ != module.__name__:
             continue
         for field, info in cls.model_fields.items():
             found: dict[str, float] = {}
@@ -174,9 +207,18 @@ def test_every_declared_bound_is_listed():
     assert _declared_bounds() == BOUNDS
 
 
+def _cls(model: str) -> type[pydantic.BaseModel]:
+    for module in (m, gearbox, machine):
+        if hasattr(module, model):
+            return getattr(module, model)
+    raise KeyError(model)
+
+
 def _value(model: str, field: str, x: float) -> object:
     """``x`` in the field's shape: a tuple field takes it as its first element."""
-    default = getattr(m, model).model_fields[field].default
+    default = _cls(model).model_fields[field].default
+    if model == "BodyConfig" and field == "bearings":
+        return (x, 2)
     if isinstance(default, tuple):
         return (x, *default[1:])
     if model == "OperatingPoint" and field == "speed_table_speed_hz":
@@ -187,15 +229,19 @@ def _value(model: str, field: str, x: float) -> object:
 
 
 def _is_int(model: str, field: str) -> bool:
-    annotation = getattr(m, model).model_fields[field].annotation
+    annotation = _cls(model).model_fields[field].annotation
     return annotation is int or "[int," in str(annotation)
 
 
 def _accepts(model: str, field: str, x: float) -> bool:
     """Whether the section takes ``x``; a refusal must name the field."""
-    data = {**CONTEXT.get((model, field), {}), field: _value(model, field, x)}
+    data = {
+        **REQUIRED.get(model, {}),
+        **CONTEXT.get((model, field), {}),
+        field: _value(model, field, x),
+    }
     try:
-        getattr(m, model).model_validate(data)
+        _cls(model).model_validate(data)
     except pydantic.ValidationError as exc:
         assert field in str(exc), str(exc)
         return False

@@ -7,17 +7,20 @@ import typing
 import pytest
 from pydantic import BaseModel
 
+import gearsim.config.gearbox as gearbox
+import gearsim.config.machine as machine
 import gearsim.config.models as models
-from gearsim.config import SimulationConfig
+from gearsim.config import SimulationConfig, preset
 from gearsim.config.docstrings import parse_attributes
 from gearsim.config.fields import explain, field_doc, leaf_fields
 
 MODELS = [
     obj
-    for obj in vars(models).values()
+    for module in (models, gearbox, machine)
+    for obj in vars(module).values()
     if isinstance(obj, type)
     and issubclass(obj, BaseModel)
-    and obj.__module__ == models.__name__
+    and obj.__module__ == module.__name__
     and not obj.__name__.startswith("_")
 ]
 
@@ -67,17 +70,23 @@ def test_units_match_the_field_names():
             assert doc.unit, f"{doc.path}: a number without a unit"
 
 
-def _count_leaves(tp: typing.Any) -> int:
-    """Leaf fields of a model type, walked independently of gearsim.config.fields."""
+def _count_leaves(model: BaseModel) -> int:
+    """Leaf fields of a model instance, walked independently of gearsim.config.fields: a
+    sub-model is walked into, a tuple of sub-models item by item, an unset sub-model (the
+    machine of the UNSW gearbox, a machine's absent gear pair) has none."""
     total = 0
-    for field in tp.model_fields.values():
-        ann = field.annotation
-        if isinstance(ann, type) and issubclass(ann, BaseModel):
-            total += _count_leaves(ann)
-        elif typing.get_origin(ann) is tuple and all(
-            isinstance(a, type) and issubclass(a, BaseModel) for a in typing.get_args(ann)
-        ):
-            total += sum(_count_leaves(a) for a in typing.get_args(ann))
+    for name, field in type(model).model_fields.items():
+        value = getattr(model, name)
+        optional_model = any(
+            isinstance(a, type) and issubclass(a, BaseModel)
+            for a in typing.get_args(field.annotation)
+        )
+        if isinstance(value, BaseModel):
+            total += _count_leaves(value)
+        elif isinstance(value, tuple) and value and all(isinstance(v, BaseModel) for v in value):
+            total += sum(_count_leaves(v) for v in value)
+        elif value is None and optional_model:
+            continue
         else:
             total += 1
     return total
@@ -85,8 +94,10 @@ def _count_leaves(tp: typing.Any) -> int:
 
 def test_leaf_fields_are_all_the_fields():
     docs = list(leaf_fields())
-    assert len(docs) == _count_leaves(SimulationConfig)
+    assert len(docs) == _count_leaves(SimulationConfig())
     assert len({d.path for d in docs}) == len(docs)
+    cwru = preset("cwru")
+    assert len(list(leaf_fields(cwru))) == _count_leaves(cwru)
 
 
 def test_grouped_attribute_entries_share_text_and_split_units():

@@ -55,12 +55,13 @@ def simulate(
         typer.Option("--fault", help="Localised spall: on the outer or inner race, or a ball."),
     ] = None,
     fault_bearing: Annotated[
-        int | None,
+        str | None,
         typer.Option(
             "--fault-bearing",
-            metavar="1..4",
-            help="Bearing with the spall [-]: 1, 2 on the input shaft, 3, 4 on the output "
-            "shaft (default 2); needs a fault.",
+            metavar="NAME",
+            help="Bearing with the spall, by the rig's name or number: unsw 1, 2 on the input "
+            "shaft, 3, 4 on the output shaft (default 2); cwru DE or FE (default DE); needs "
+            "a fault.",
         ),
     ] = None,
     fault_width_mm: Annotated[
@@ -77,7 +78,8 @@ def simulate(
             "--output-shaft-hz",
             "--shaft-hz",
             help="Speed of the rig's reference shaft [Hz]: on unsw the output (gear) shaft "
-            "(default 10); bearings 3, 4 turn with it, bearings 1, 2 with the input shaft.",
+            "(default 10; bearings 3, 4 turn with it, bearings 1, 2 with the input shaft); "
+            "on cwru, mfpt and single-bearing the one shaft.",
         ),
     ] = None,
     load_torque_nm: Annotated[
@@ -97,13 +99,14 @@ def simulate(
         typer.Option("--duration-s", help="Record length [s], instead of --n-samples."),
     ] = None,
     sensor_bearing: Annotated[
-        list[int] | None,
+        list[str] | None,
         typer.Option(
             "--sensor-bearing",
-            metavar="1..4",
-            help="Bearing housing that carries the accelerometer [-] (default: the faulty "
-            "bearing, else 2). Repeatable: --sensor-bearing 1 --sensor-bearing 2 records one "
-            "channel per bearing (bearing1, bearing2) from the same run.",
+            metavar="NAME",
+            help="Bearing housing that carries the accelerometer, by name or number "
+            "(default: the faulty bearing, else 2 on unsw, the first bearing elsewhere). "
+            "Repeatable: --sensor-bearing DE --sensor-bearing FE records one channel per "
+            "bearing (unsw: bearing1, bearing2; cwru: DE, FE) from the same run.",
         ),
     ] = None,
     sensor_direction: Annotated[
@@ -152,7 +155,7 @@ def simulate(
         fail(f"--out: unsupported extension {ext!r}; use one of {_FORMATS}")
     check_output_path(out, what="--out")
     if bearing is not None:
-        fail("--bearing: in `simulate` the faulty bearing is --fault-bearing 1..4")
+        fail("--bearing: in `simulate` the faulty bearing is --fault-bearing NAME")
     if n_samples is not None and duration_s is not None:
         fail("give --n-samples or --duration-s, not both")
     if speed_hz is not None and output_shaft_hz is None:
@@ -212,7 +215,7 @@ def simulate(
 
 
 def _channels(
-    bearings: list[int] | None, direction: DirectionChoice | None
+    bearings: list[str] | None, direction: DirectionChoice | None
 ) -> list[dict[str, Any]] | None:
     """``sensors`` for ``--sensor-bearing`` given more than once (None for once or never)."""
     if not bearings or len(bearings) == 1:

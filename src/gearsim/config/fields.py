@@ -143,8 +143,11 @@ def _walk(model: BaseModel, prefix: str) -> Iterator[FieldDoc]:
         value = getattr(model, name)
         path = f"{prefix}{name}"
         tp, optional = _strip_optional(field.annotation)
+        if typing.get_origin(tp) is typing.Annotated and not optional:
+            tp = typing.get_args(tp)[0]
         if _is_model(tp):
-            yield from _walk(value, path + ".")
+            if value is not None:  # an unset machine: the UNSW gearbox of rig and gears
+                yield from _walk(value, path + ".")
             continue
         if typing.get_origin(tp) is tuple and _is_model(typing.get_args(tp)[0]):
             for k, item in enumerate(value, start=1):
@@ -215,21 +218,17 @@ def commented_toml(config: SimulationConfig | None = None) -> str:
     Fields that are unset (None, which TOML cannot hold) are written as comments saying what
     unset means; the text loads back (``load_config``) to the same configuration.
     """
-    docs = list(leaf_fields(config))
+    docs = _leaves_first(list(leaf_fields(config)), 0)
+    unused = _unused_sections(config)
+    docs = [d for d in docs if d.path.split(".")[0] not in unused]
     width = 44
-    lines: list[str] = []
+    lines: list[str] = [f"# [{name}]: not used by this machine" for name in unused]
     section: str | None = None
-    # Top-level leaves (``seed``) must come before the first table.
-    ordered = [d for d in docs if "." not in d.path] + [d for d in docs if "." in d.path]
-    for d in ordered:
+    for d in docs:
         table, _, name = d.path.rpartition(".")
         if table != section:
             lines.append("")
-            match = re.fullmatch(r"(bearings|supports)\.(\d+)", table)
-            if match:
-                lines.append(f"[[{match[1]}]]  # bearing {match[2]}")
-            elif table:
-                lines.append(f"[{table}]")
+            lines.append(_table_header(table))
             section = table
         if d.value is None:
             text = f"# {name} = (unset)"
@@ -239,6 +238,38 @@ def commented_toml(config: SimulationConfig | None = None) -> str:
             comment = d.summary
         lines.append(f"{text:<{width}}  # {comment}" if comment else text)
     return "\n".join(lines).lstrip("\n") + "\n"
+
+
+def _unused_sections(config: SimulationConfig | None) -> tuple[str, ...]:
+    """Sections a machine does not read: ``rig`` (the UNSW gearbox's) with a ``machine``,
+    ``gears`` without its gear pair."""
+    if config is None or config.machine is None:
+        return ()
+    return ("rig",) if config.machine.gear_pair is not None else ("rig", "gears")
+
+
+def _leaves_first(docs: list[FieldDoc], depth: int) -> list[FieldDoc]:
+    """``docs`` with each table's own fields before its sub-tables (TOML cannot return to a
+    table after a sub-table), tables in the order they first appear."""
+    own = [d for d in docs if d.path.count(".") == depth]
+    groups: dict[str, list[FieldDoc]] = {}
+    for d in docs:
+        if d.path.count(".") > depth:
+            groups.setdefault(d.path.split(".")[depth], []).append(d)
+    return own + [d for group in groups.values() for d in _leaves_first(group, depth + 1)]
+
+
+def _table_header(table: str) -> str:
+    """The TOML header of a table path: an entry of a list of tables (``bearings.2``,
+    ``machine.shafts.1.stations.2``) is ``[[bearings]]``, ``[[machine.shafts.stations]]``."""
+    if not table:
+        return ""
+    parts = table.split(".")
+    name = ".".join(p for p in parts if not p.isdigit())
+    if not parts[-1].isdigit():
+        return f"[{name}]"
+    note = f"  # bearing {parts[-1]}" if parts[0] in ("bearings", "supports") else ""
+    return f"[[{name}]]{note}"
 
 
 def explain(path: str, config: SimulationConfig | None = None) -> str:

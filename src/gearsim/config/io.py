@@ -15,9 +15,11 @@ from pydantic import ValidationError
 from gearsim.config.errors import ConfigError, format_validation_error
 from gearsim.config.models import SimulationConfig
 from gearsim.config.paths import NUMBERED, parse_path
+from gearsim.config.presets import PRESET_RANGES, PRESET_SUMMARIES, PRESETS, preset
 
 __all__ = [
     "PRESETS",
+    "PRESET_RANGES",
     "PRESET_SUMMARIES",
     "as_config",
     "config_from_dict",
@@ -32,15 +34,6 @@ __all__ = [
     "updated",
 ]
 
-PRESETS: tuple[str, ...] = ("unsw", "unsw-double-row")
-
-PRESET_SUMMARIES: dict[str, str] = {
-    "unsw": "UNSW spur-gear rig of Sawalhi & Randall (2008), Tables 1-2: 32:32 spur gears, four "
-    "Koyo 1205 double-row bearings, 10 Hz output shaft, 50 N m, 48 kHz, 65,536 samples",
-    "unsw-double-row": "the 'unsw' rig with the physical double-row bearing: two rows of 12 "
-    "balls in each bearing's contact sum, each row with the paper's ball stiffness k_b",
-}
-
 # The fields of a bearing that its catalogue preset sets (``BearingConfig.preset``).
 _PRESET_SETS = (
     "n_balls_per_row",
@@ -51,27 +44,6 @@ _PRESET_SETS = (
 )
 # Two ways to give the record length: an override that gives one clears the other.
 _LENGTHS = ("n_samples", "duration_s")
-
-
-def preset(name: str = "unsw") -> SimulationConfig:
-    """Return a named preset.
-
-    Parameters
-    ----------
-    name : str
-        'unsw': the model of the UNSW spur-gear rig of Sawalhi & Randall (2008), Tables 1-2,
-        at the paper's operating point (10 Hz output shaft, 50 N m, 48 kHz, 65,536 samples):
-        one row of 12 balls per bearing in the contact sum (Eqs. 1-7) with Table 2's damping,
-        the ramp spall profile. 'unsw-double-row': the same with the physical double-row
-        bearing (two rows of 12 balls, each with the paper's k_b).
-    """
-    if name == "unsw":
-        return SimulationConfig()
-    if name == "unsw-double-row":
-        base = SimulationConfig()
-        bearings = tuple(b.model_copy(update={"n_rows": 2}) for b in base.bearings)
-        return base.model_copy(update={"bearings": bearings})
-    raise ConfigError(f"preset: unknown preset {name!r}; allowed: {', '.join(PRESETS)}")
 
 
 def config_from_dict(
@@ -123,7 +95,7 @@ def updated(config: SimulationConfig, changes: Mapping[str, Any]) -> SimulationC
         ref = parse_path(key)  # the grammar of gearsim.config.paths
         if ref.group is not None and ref.index is not None:
             # "bearings.2.x", "bearings[2].x"; "bearings.*.x" sets the field of every bearing.
-            for path in ref.dotted():
+            for path in ref.dotted(len(config.bearings)):
                 expanded[path] = value
         else:
             expanded[ref.field] = value

@@ -15,17 +15,17 @@ from __future__ import annotations
 
 import itertools
 import math
-import types
-import typing
 import warnings
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
 from gearsim.bearing_catalogue import CATALOGUE, catalogue_key
-from gearsim.config.docstrings import parse_attributes
+from gearsim.config.base import FiniteFloat, Frozen, NonNegativeFloat, PositiveFloat, toml_text
 from gearsim.config.errors import SamplingWarning
+from gearsim.config.gearbox import GearConfig, RigConfig, ToothFaultConfig, unsw_machine
+from gearsim.config.machine import MAX_BEARINGS, MachineConfig
 from gearsim.errors import InvalidArgumentError
 
 if TYPE_CHECKING:
@@ -49,86 +49,19 @@ __all__ = [
     "ToothFaultConfig",
 ]
 
-PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 
-
-def _is_number_type(tp: Any) -> bool:
-    """True for ``float``, ``int``, their optional forms and tuples of them (not ``bool``)."""
-    if typing.get_origin(tp) is Annotated:
-        return _is_number_type(typing.get_args(tp)[0])
-    if tp in (int, float):
-        return True
-    origin = typing.get_origin(tp)
-    if origin in (typing.Union, types.UnionType):
-        args = [a for a in typing.get_args(tp) if a is not type(None)]
-        return bool(args) and all(_is_number_type(a) for a in args)
-    if origin is tuple:
-        args = [a for a in typing.get_args(tp) if a is not Ellipsis]
-        return bool(args) and all(_is_number_type(a) for a in args)
-    return False
-
-
-def _toml_text(value: object) -> str:
-    return str(value).lower() if isinstance(value, bool) else repr(value)
-
-
-class _Frozen(BaseModel):
-    """Base: immutable, unknown keys rejected, NaN/inf rejected, assignment validated.
-
-    Booleans and strings are refused where a number is expected (pydantic's lax mode would
-    read ``true`` as 1 Hz). Each subclass's fields take their ``description`` and unit from
-    the ``Attributes`` section of the class docstring (``gearsim.config.docstrings``), so the
-    JSON schema, ``gearsim config`` and ``gearsim config --explain`` show the same text.
-    """
-
-    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
-
-    @classmethod
-    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
-        super().__pydantic_init_subclass__(**kwargs)
-        docs = parse_attributes(cls)
-        for name, field in cls.model_fields.items():
-            doc = docs.get(name)
-            text = doc.description if doc is not None else ""
-            if not text:
-                # A sub-model documented by its own class: its docstring's first line.
-                sub = field.annotation
-                if typing.get_origin(sub) is tuple:
-                    sub = typing.get_args(sub)[0]
-                if isinstance(sub, type) and sub.__doc__:
-                    text = sub.__doc__.strip().splitlines()[0]
-            field.description = text
-            if doc is not None and doc.unit is not None:
-                field.json_schema_extra = {"unit": doc.unit}
-        cls.__number_fields = frozenset(  # type: ignore[attr-defined]
-            name for name, field in cls.model_fields.items() if _is_number_type(field.annotation)
-        )
-        cls.model_rebuild(force=True)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _numbers_are_numbers(cls, data: Any) -> Any:
-        if isinstance(data, Mapping):
-            for name in getattr(cls, "_Frozen__number_fields", ()):
-                value = data.get(name)
-                for item in value if isinstance(value, list | tuple) else (value,):
-                    if isinstance(item, bool | str):
-                        raise ValueError(f"{name}: must be a number, got {_toml_text(item)}")
-        return data
-
-
-class OperatingPoint(_Frozen):
+class OperatingPoint(Frozen):
     """Speed and load of the gearbox.
 
     Attributes
     ----------
     output_speed_hz : float
-        Rotation frequency of the output (gear) shaft [Hz], at t = 0 for a varying speed. The
-        paper runs at 10 Hz.
+        Rotation frequency of the machine's reference shaft [Hz] (the UNSW gearbox's output,
+        gear shaft; a motor rig's motor shaft), at t = 0 for a varying speed. The paper runs
+        at 10 Hz.
     load_torque_nm : float
-        Load torque applied at the output flywheel [N m]. The paper uses 50 N m.
+        Load torque applied at the machine's load station (the UNSW gearbox's output
+        flywheel) [N m]. The paper uses 50 N m.
     speed_profile : {'constant', 'ramp', 'table'}
         'ramp': linear from ``output_speed_hz`` at t = 0 to ``ramp_end_speed_hz`` at the end of
         the record (run-up or coast-down); 'table': linear interpolation of
@@ -182,7 +115,7 @@ class OperatingPoint(_Frozen):
         return np.interp(t, times, speeds)
 
 
-class BearingConfig(_Frozen):
+class BearingConfig(Frozen):
     """Geometry and contact law of one ball bearing (the Koyo 1205 by default).
 
     Attributes
@@ -257,13 +190,13 @@ class BearingConfig(_Frozen):
         if isinstance(kb, bool) or (isinstance(kb, str) and kb != "geometry"):
             raise ValueError(
                 "hertz_constant_n_per_m1_5: a number > 0 [N/m^1.5] or 'geometry' (computed "
-                f"from the bearing's geometry), got {_toml_text(kb)}"
+                f"from the bearing's geometry), got {toml_text(kb)}"
             )
         if data.get("preset") is None:
             return data
         name = data["preset"]
         if not isinstance(name, str):
-            raise ValueError(f"preset: must be a catalogue bearing name, got {_toml_text(name)}")
+            raise ValueError(f"preset: must be a catalogue bearing name, got {toml_text(name)}")
         try:
             key = catalogue_key(name)
         except InvalidArgumentError:
@@ -296,7 +229,7 @@ class BearingConfig(_Frozen):
         return self
 
 
-class SupportConfig(_Frozen):
+class SupportConfig(Frozen):
     """Shaft station, pedestal and sprung (casing-resonance) mass under one bearing.
 
     Attributes
@@ -328,6 +261,37 @@ def _inner_support() -> SupportConfig:
     )
 
 
+def _bearing_number(name: str | int, names: list[str], field: str) -> int:
+    """Bearing number 1.. of a bearing name (or a number, or its text)."""
+    if isinstance(name, int):
+        return name
+    if name in names:
+        return names.index(name) + 1
+    if name.isdigit():
+        return int(name)
+    raise ValueError(f"{field}: unknown bearing {name!r}; allowed: {', '.join(names)}")
+
+
+def _named_channel(item: Any, names: list[str], named_machine: bool) -> Any:
+    """One entry of ``sensors`` with its bearing as a number; on a machine of named
+    bearings an unnamed channel takes its bearing's name (``DE``, ``DE_horizontal``)."""
+    if isinstance(item, ChannelConfig):
+        item = item.model_dump(exclude_defaults=True) | {"bearing": item.bearing}
+    if isinstance(item, str | int) and not isinstance(item, bool):
+        item = {"bearing": item}
+    if not isinstance(item, Mapping) or isinstance(item.get("bearing"), bool):
+        return item
+    bearing = item.get("bearing")
+    if isinstance(bearing, str):
+        bearing = _bearing_number(bearing, names, "sensors")
+    item = {**item, "bearing": bearing}
+    if named_machine and item.get("name") is None and isinstance(bearing, int):
+        if 1 <= bearing <= len(names) and names[bearing - 1][0].isalpha():
+            horizontal = item.get("direction") == "horizontal"
+            item["name"] = names[bearing - 1] + ("_horizontal" if horizontal else "")
+    return item
+
+
 def _default_bearings() -> tuple[BearingConfig, ...]:
     outer = BearingConfig()
     inner = BearingConfig(damping_n_s_per_m=877.6)
@@ -338,169 +302,7 @@ def _default_supports() -> tuple[SupportConfig, ...]:
     return (SupportConfig(), _inner_support(), _inner_support(), SupportConfig())
 
 
-class RigConfig(_Frozen):
-    """Torsional chain and gear-body parameters (Table 1).
-
-    The chain is F1 -(K_F, C_F)- S1 -(K_tS)- pinion -(K_tS)- S2 -(K_ec, C_ec)- E1 on the input
-    side and F2 - S4 - gear - S3 - E2 on the output side. Index 0 is the input shaft, 1 the
-    output shaft.
-
-    Attributes
-    ----------
-    flywheel_inertia_kg_m2 : (float, float)
-        J_F1, J_F2 [kg m^2].
-    coupling_stiffness_nm_per_rad, coupling_damping_nm_s_per_rad : (float, float)
-        Flexible couplings K_F [N m/rad] and C_F [N m s/rad] between flywheel and shaft.
-    shaft_station_inertia_kg_m2 : (float, float, float, float)
-        J_S1..J_S4 [kg m^2].
-    shaft_torsional_stiffness_nm_per_rad : float
-        K_tS of each shaft segment [N m/rad].
-    shaft_torsional_damping_ratio : float
-        Damping ratio of each shaft segment [-]. Not in the paper; 2 % of critical for the
-        segment and the lighter of its two inertias, a usual value for steel shafts.
-    encoder_inertia_kg_m2, encoder_stiffness_nm_per_rad, encoder_damping_nm_s_per_rad : float
-        Encoder J_ec [kg m^2], coupling K_ec [N m/rad], C_ec [N m s/rad].
-    pinion_mass_kg, gear_mass_kg : float
-        Mass of the pinion and of the gear body [kg].
-    pinion_inertia_kg_m2, gear_inertia_kg_m2 : float
-        Polar moment of inertia of the pinion and of the gear body [kg m^2].
-    gear_shaft_stiffness_n_per_m : float
-        k_S of Table 1, the stiffness of the pinion (gear) body on its shaft [N/m].
-    gear_shaft_coupling : {'beam', 'springs'}
-        How k_S joins the body to its two shaft stations. 'beam': k_S acts on the body's
-        deflection from the line joining its two stations, w = y_body - (y_S,a + y_S,b)/2 (a
-        shaft in two self-aligning bearings with the gear at mid-span: Eq. 30's single
-        k_S y_i, whose reaction Eq. 8 shares between the stations); the shaft tilts freely,
-        so each pedestal's lowest vertical mode stays near its 174 Hz. 'springs': a spring k_S
-        from the body to each station; it also resists the shaft's tilt, which stiffens the
-        pedestals' rocking modes to about 400 Hz, and gives the body 2 k_S.
-    gear_shaft_damping_ratio : float
-        Damping ratio of that link [-]. Not in the paper; 2 % of critical, of the body on
-        k_S ('beam') or of the lighter of body and station on each spring ('springs').
-    gravity_m_s2 : float
-        Gravity along -y [m/s^2]; 0 switches it off.
-    unbalance_kg_m : (float, float)
-        Mass unbalance (mass x eccentricity) of the input (pinion) and output (gear) shaft,
-        acting at the gear body [kg m]. It makes a force m e w^2 that turns with the shaft, so
-        the bearings' load direction rotates.
-    unbalance_phase_deg : (float, float)
-        Angular position of each unbalance at t = 0 [deg].
-    """
-
-    flywheel_inertia_kg_m2: tuple[PositiveFloat, PositiveFloat] = (0.3647, 0.5881)
-    coupling_stiffness_nm_per_rad: tuple[PositiveFloat, PositiveFloat] = (740.0, 740.0)
-    coupling_damping_nm_s_per_rad: tuple[NonNegativeFloat, NonNegativeFloat] = (10.20, 12.96)
-    shaft_station_inertia_kg_m2: tuple[
-        PositiveFloat, PositiveFloat, PositiveFloat, PositiveFloat
-    ] = (9.998e-4, 8.054e-5, 8.054e-5, 9.998e-4)
-    shaft_torsional_stiffness_nm_per_rad: PositiveFloat = 4.241e4
-    shaft_torsional_damping_ratio: Annotated[float, Field(ge=0, le=1)] = 0.02
-    encoder_inertia_kg_m2: PositiveFloat = 2.525e-5
-    encoder_stiffness_nm_per_rad: PositiveFloat = 300.0
-    encoder_damping_nm_s_per_rad: NonNegativeFloat = 0.001
-    pinion_mass_kg: PositiveFloat = 2.1208
-    gear_mass_kg: PositiveFloat = 2.1208
-    pinion_inertia_kg_m2: PositiveFloat = 1.766e-3
-    gear_inertia_kg_m2: PositiveFloat = 1.766e-3
-    gear_shaft_stiffness_n_per_m: PositiveFloat = 7.42e7
-    gear_shaft_coupling: Literal["beam", "springs"] = "beam"
-    gear_shaft_damping_ratio: Annotated[float, Field(ge=0, le=1)] = 0.02
-    gravity_m_s2: Annotated[float, Field(ge=0, le=100)] = 9.81
-    unbalance_kg_m: tuple[
-        Annotated[float, Field(ge=0, le=1.0)], Annotated[float, Field(ge=0, le=1.0)]
-    ] = (0.0, 0.0)
-    unbalance_phase_deg: tuple[FiniteFloat, FiniteFloat] = (0.0, 0.0)
-
-
-class ToothFaultConfig(_Frozen):
-    """A local fault on one tooth, entering through the mesh-stiffness table.
-
-    Attributes
-    ----------
-    kind : {'none', 'spall', 'crack'}
-        A spall on the flank, or a crack at the tooth root.
-    gear : {'pinion', 'gear'}
-        Which wheel carries the faulty tooth.
-    size_m : float
-        Spall length along the profile, or crack depth at the root [m].
-    width_fraction : float
-        Fraction of the face width the spall spans [-].
-    position_fraction : float
-        Centre of the spall along the active profile, 0 at its root end, 1 at the tip [-].
-    crack_angle_deg : float
-        Angle of the crack path to the tooth centre line [deg].
-    """
-
-    kind: Literal["none", "spall", "crack"] = "none"
-    gear: Literal["pinion", "gear"] = "pinion"
-    size_m: Annotated[float, Field(gt=0, le=0.05, allow_inf_nan=False)] = 1e-3
-    width_fraction: Annotated[float, Field(gt=0, le=1)] = 1.0
-    position_fraction: Annotated[float, Field(ge=0, le=1)] = 0.5
-    crack_angle_deg: Annotated[float, Field(gt=0, lt=90)] = 45.0
-
-
-class GearConfig(_Frozen):
-    """Spur gear pair: geometry, mesh stiffness source and transmission error (Eqs. 26-31).
-
-    Attributes
-    ----------
-    n_teeth_pinion, n_teeth_gear : int
-        Tooth counts [-] (32:32 on the UNSW rig).
-    module_m : float
-        Module [m]. Not in the paper; 3 mm is consistent with the mean mesh stiffness.
-    pressure_angle_deg : float
-        Pressure angle [deg]. Not in the paper; standard 20 deg.
-    face_width_m : float
-        Face width [m]. Not in the paper; 28.8 mm makes the computed mean mesh stiffness at
-        50 N m equal to 3.718e8 N/m (see docs/mesh_stiffness.md).
-    youngs_modulus_pa, poisson_ratio : float
-        Gear material (steel) [Pa], [-].
-    mesh_damping_n_s_per_m : float
-        c_m [N s/m], Table 1.
-    mesh_stiffness_csv : str or None
-        Path to a user's mesh-stiffness table (see ``gearsim.physics.mesh_stiffness``); None
-        computes it from the geometry.
-    mesh_transition_fraction : float
-        Fraction of a mesh period over which each change in the number of tooth pairs in
-        contact is spread (a Hann-window smoothing of the table) [-]. The potential-energy
-        table switches abruptly; loaded teeth make contact before and after the theoretical
-        path, and the paper's FE table was cubic-spline interpolated, both of which round the
-        transitions. 0 keeps the abrupt table.
-    runout_m : float
-        Runout amplitude of the transmission error at 1x shaft speed [m], Eq. 27 (30 um).
-    profile_error_m : float
-        Tooth-profile error amplitude at the mesh rate [m], Eq. 28 (12 um).
-    te_noise_m : float
-        Standard deviation of the broadband random TE term [m], Eq. 29 (0.2 um).
-    te_noise_rate_hz : float
-        Rate of the knots of the random TE term [Hz]; between knots it is linearly
-        interpolated, so it does not depend on the solver step.
-    runout_phase_rad, profile_phase_rad : float
-        Phases phi_k of Eqs. 27-28 [rad].
-    tooth_fault : ToothFaultConfig
-        A spall or root crack on one tooth (none by default).
-    """
-
-    n_teeth_pinion: Annotated[int, Field(ge=12, le=200)] = 32
-    n_teeth_gear: Annotated[int, Field(ge=12, le=200)] = 32
-    module_m: Annotated[float, Field(gt=0, le=0.05, allow_inf_nan=False)] = 3e-3
-    pressure_angle_deg: Annotated[float, Field(ge=14, le=30, allow_inf_nan=False)] = 20.0
-    face_width_m: Annotated[float, Field(gt=0, le=0.5, allow_inf_nan=False)] = 28.8e-3
-    youngs_modulus_pa: PositiveFloat = 2.06e11
-    poisson_ratio: Annotated[float, Field(gt=0, lt=0.5)] = 0.3
-    mesh_damping_n_s_per_m: NonNegativeFloat = 2594.0
-    mesh_stiffness_csv: str | None = None
-    mesh_transition_fraction: Annotated[float, Field(ge=0, le=0.5, allow_inf_nan=False)] = 0.1
-    runout_m: Annotated[float, Field(ge=0, le=1e-3, allow_inf_nan=False)] = 30e-6
-    profile_error_m: Annotated[float, Field(ge=0, le=1e-3, allow_inf_nan=False)] = 12e-6
-    te_noise_m: Annotated[float, Field(ge=0, le=1e-4, allow_inf_nan=False)] = 0.2e-6
-    te_noise_rate_hz: Annotated[float, Field(ge=100, le=1e6, allow_inf_nan=False)] = 48000.0
-    runout_phase_rad: FiniteFloat = 0.0
-    profile_phase_rad: FiniteFloat = 0.0
-    tooth_fault: ToothFaultConfig = ToothFaultConfig()
-
-
-class SlipConfig(_Frozen):
+class SlipConfig(Frozen):
     """Random slip of the rolling elements (Eqs. 14-15, made step-independent).
 
     Attributes
@@ -516,7 +318,7 @@ class SlipConfig(_Frozen):
 FaultKind = Literal["none", "outer", "inner", "ball"]
 
 
-class FaultConfig(_Frozen):
+class FaultConfig(Frozen):
     """A localised spall on one race or one ball of one bearing.
 
     Attributes
@@ -584,7 +386,7 @@ class FaultConfig(_Frozen):
         return 0.5e-3 if self.kind == "ball" else 0.8e-3
 
 
-class RoughnessConfig(_Frozen):
+class RoughnessConfig(Frozen):
     """An extended race fault: a rough race surface over an arc (Part II of the paper).
 
     Attributes
@@ -613,7 +415,7 @@ class RoughnessConfig(_Frozen):
     arc_extent_deg: Annotated[float, Field(gt=0, le=360, allow_inf_nan=False)] = 120.0
 
 
-class NoiseConfig(_Frozen):
+class NoiseConfig(Frozen):
     """Additive measurement noise.
 
     Attributes
@@ -628,7 +430,7 @@ class NoiseConfig(_Frozen):
     snr_db: Annotated[float, Field(ge=-20, le=120, allow_inf_nan=False)] = 20.0
 
 
-class SamplingConfig(_Frozen):
+class SamplingConfig(Frozen):
     """Output sampling.
 
     Attributes
@@ -667,7 +469,7 @@ class SamplingConfig(_Frozen):
         return round(self.duration_s * self.fs_hz)  # type: ignore[operator]
 
 
-class SolverConfig(_Frozen):
+class SolverConfig(Frozen):
     """Time integration.
 
     Attributes
@@ -698,7 +500,7 @@ class SolverConfig(_Frozen):
     settle_s: Annotated[float, Field(ge=0, le=10, allow_inf_nan=False)] = 0.05
 
 
-class SensorConfig(_Frozen):
+class SensorConfig(Frozen):
     """The accelerometer.
 
     Attributes
@@ -718,7 +520,7 @@ class SensorConfig(_Frozen):
     record_states: bool = False
 
 
-class ChannelConfig(_Frozen):
+class ChannelConfig(Frozen):
     """One accelerometer of several, recorded from the same solution (``sensors``).
 
     Attributes
@@ -753,18 +555,23 @@ class ChannelConfig(_Frozen):
         return f"bearing{self.bearing}{suffix}"
 
 
-class SimulationConfig(_Frozen):
+class SimulationConfig(Frozen):
     """Everything that defines one simulated signal. Defaults: the paper's UNSW rig.
 
     Attributes
     ----------
     operating : OperatingPoint
-    bearings : tuple of four BearingConfig
-        Bearings 1..4.
-    supports : tuple of four SupportConfig
-        Stations, pedestals and sprung masses under bearings 1..4.
+    machine : MachineConfig or None
+        The machine's shafts, bodies, bearings and gear pair as data (``gearsim.config.machine``);
+        None: the UNSW gearbox of ``rig`` and ``gears`` (:func:`unsw_machine`).
+    bearings : tuple of BearingConfig
+        Bearings 1.. (four for the UNSW gearbox, one per ``machine.bearings`` otherwise).
+    supports : tuple of SupportConfig
+        Stations, pedestals and sprung masses under the bearings, one per bearing.
     rig : RigConfig
+        The UNSW gearbox's torsional chain and gear bodies; not used with ``machine``.
     gears : GearConfig
+        The gear pair's teeth and errors; not used by a machine without ``gear_pair``.
     slip : SlipConfig
     fault : FaultConfig
     roughness : RoughnessConfig
@@ -783,11 +590,12 @@ class SimulationConfig(_Frozen):
     """
 
     operating: OperatingPoint = OperatingPoint()
-    bearings: tuple[BearingConfig, BearingConfig, BearingConfig, BearingConfig] = Field(
-        default_factory=_default_bearings
+    machine: MachineConfig | None = None
+    bearings: Annotated[tuple[BearingConfig, ...], Field(min_length=1, max_length=MAX_BEARINGS)] = (
+        Field(default_factory=_default_bearings)
     )
-    supports: tuple[SupportConfig, SupportConfig, SupportConfig, SupportConfig] = Field(
-        default_factory=_default_supports
+    supports: Annotated[tuple[SupportConfig, ...], Field(min_length=1, max_length=MAX_BEARINGS)] = (
+        Field(default_factory=_default_supports)
     )
     rig: RigConfig = RigConfig()
     gears: GearConfig = GearConfig()
@@ -800,6 +608,55 @@ class SimulationConfig(_Frozen):
     sensor: SensorConfig = SensorConfig()
     sensors: Annotated[tuple[ChannelConfig, ...], Field(min_length=1, max_length=16)] | None = None
     seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+
+    @model_validator(mode="before")
+    @classmethod
+    def _bearing_names_are_numbers(cls, data: Any) -> Any:
+        # A bearing may be named (``fault.bearing = "DE"``): the machine's names become the
+        # numbers 1.., and a named machine's sensors take its bearing names as channel names.
+        if not isinstance(data, Mapping):
+            return data
+        machine = data.get("machine")
+        if isinstance(machine, Mapping):
+            machine = MachineConfig.model_validate(machine)
+        names = (
+            [b.name for b in machine.bearings]
+            if isinstance(machine, MachineConfig)
+            else ["1", "2", "3", "4"]
+        )
+        data = dict(data)
+        for section in ("fault", "roughness", "sensor"):
+            part = data.get(section)
+            if isinstance(part, Mapping) and isinstance(part.get("bearing"), str):
+                number = _bearing_number(part["bearing"], names, f"{section}.bearing")
+                data[section] = {**part, "bearing": number}
+        sensors = data.get("sensors")
+        if isinstance(sensors, list | tuple):
+            data["sensors"] = [
+                _named_channel(item, names, isinstance(machine, MachineConfig)) for item in sensors
+            ]
+        return data
+
+    @model_validator(mode="after")
+    def _bearings_match_the_machine(self) -> SimulationConfig:
+        n = self.n_bearings
+        for field in ("bearings", "supports"):
+            if len(getattr(self, field)) != n:
+                raise ValueError(
+                    f"{field}: the machine {self.layout.name!r} has {n} bearings, got "
+                    f"{len(getattr(self, field))}"
+                )
+        used = [
+            ("fault.bearing", self.fault.bearing),
+            ("roughness.bearing", self.roughness.bearing),
+        ]
+        if self.sensor.bearing is not None:
+            used.append(("sensor.bearing", self.sensor.bearing))
+        used += [("sensors", c.bearing) for c in self.sensors or ()]
+        for field, number in used:
+            if number > n:
+                raise ValueError(f"{field}: must be 1..{n} or a bearing name, got {number}")
+        return self
 
     @model_validator(mode="after")
     def _fault_fits(self) -> SimulationConfig:
@@ -861,6 +718,43 @@ class SimulationConfig(_Frozen):
         return self
 
     @property
+    def layout(self) -> MachineConfig:
+        """The machine: ``machine``, or the UNSW gearbox of ``rig`` and ``gears``."""
+        if self.machine is not None:
+            return self.machine
+        return unsw_machine(self.rig, self.gears)
+
+    @property
+    def n_bearings(self) -> int:
+        """Number of bearings of the machine."""
+        return 4 if self.machine is None else len(self.machine.bearings)
+
+    @property
+    def bearing_names(self) -> tuple[str, ...]:
+        """Names of bearings 1.. ('1'..'4' on the UNSW gearbox, e.g. 'DE', 'FE' on CWRU's)."""
+        if self.machine is None:
+            return ("1", "2", "3", "4")
+        return tuple(b.name for b in self.machine.bearings)
+
+    def bearing_number(self, name: str | int) -> int:
+        """Number 1.. of a bearing given by name or number."""
+        return _bearing_number(name, list(self.bearing_names), "bearing")
+
+    def shaft_ratio_of_bearing(self, bearing: int) -> float:
+        """Signed angle of the shaft of ``bearing`` per radian of the reference shaft [-].
+
+        On the UNSW gearbox the input shaft turns z_gear / z_pinion times as fast as the
+        output (reference) shaft, in the other direction: angles in the x-y plane are
+        positive counter-clockwise, the input shaft's direction, so the output's is -1.
+        """
+        if self.machine is None:
+            gears = self.gears
+            if bearing in (1, 2):
+                return gears.n_teeth_gear / gears.n_teeth_pinion
+            return -1.0
+        return self.machine.bearing_shaft(bearing).speed_ratio
+
+    @property
     def channels(self) -> tuple[ChannelConfig, ...]:
         """The accelerometers of the run: ``sensors``, else the one of ``sensor``."""
         if self.sensors is not None:
@@ -874,7 +768,9 @@ class SimulationConfig(_Frozen):
             return self.sensors[0].bearing
         if self.sensor.bearing is not None:
             return self.sensor.bearing
-        return self.fault.bearing if self.fault.kind != "none" else 2
+        if self.fault.kind != "none":
+            return self.fault.bearing
+        return 2 if self.machine is None else 1
 
     @property
     def integration_substeps(self) -> int:
@@ -887,14 +783,21 @@ class SimulationConfig(_Frozen):
 
     @property
     def input_speed_hz(self) -> float:
-        """Rotation frequency of the input (pinion) shaft [Hz]."""
+        """Rotation frequency of the input (pinion) shaft [Hz]; the reference shaft's on a
+        machine without gears."""
+        if self.machine is not None and self.machine.gear_pair is None:
+            return self.operating.output_speed_hz
         return self.operating.output_speed_hz * self.gears.n_teeth_gear / self.gears.n_teeth_pinion
 
     @property
-    def mesh_frequency_hz(self) -> float:
-        """Gear mesh frequency [Hz]."""
+    def mesh_frequency_hz(self) -> float | None:
+        """Gear mesh frequency [Hz]; None on a machine without gears."""
+        if self.machine is not None and self.machine.gear_pair is None:
+            return None
         return self.operating.output_speed_hz * self.gears.n_teeth_gear
 
     def shaft_speed_of_bearing_hz(self, bearing: int) -> float:
-        """Rotation frequency of the shaft carried by bearing 1..4 [Hz]."""
-        return self.input_speed_hz if bearing in (1, 2) else self.operating.output_speed_hz
+        """Rotation frequency of the shaft carried by bearing 1.. [Hz]."""
+        if self.machine is None:
+            return self.input_speed_hz if bearing in (1, 2) else self.operating.output_speed_hz
+        return self.operating.output_speed_hz * abs(self.shaft_ratio_of_bearing(bearing))

@@ -19,10 +19,10 @@ from gearsim.config.errors import ConfigError
 __all__ = ["NUMBERED", "N_NUMBERED", "ConfigPath", "parse_path"]
 
 NUMBERED: tuple[str, ...] = ("bearings", "supports")
-"""Groups of four numbered tables (1..4)."""
+"""Groups of numbered tables (1..4 on the UNSW gearbox, one per bearing of a machine)."""
 
 N_NUMBERED = 4
-"""Tables in each numbered group [-]."""
+"""Tables in each numbered group at most (``gearsim.config.machine.MAX_BEARINGS``) [-]."""
 
 _BRACKET = re.compile(r"\[([^\[\]]*)\]")
 
@@ -51,10 +51,14 @@ class ConfigPath:
     @property
     def numbers(self) -> tuple[int, ...]:
         """The 1-based numbers the path covers: all four for ``*`` or no number [-]."""
+        return self.numbers_of(N_NUMBERED)
+
+    def numbers_of(self, n_tables: int) -> tuple[int, ...]:
+        """The numbers the path covers on a machine of ``n_tables`` bearings [-]."""
         if self.group is None:
             return ()
         if self.index is None or self.index == "*":
-            return tuple(range(1, N_NUMBERED + 1))
+            return tuple(range(1, n_tables + 1))
         return (int(self.index),)
 
     @property
@@ -62,11 +66,12 @@ class ConfigPath:
         """The dotted field without its number: ``bearings.clearance_m``, ``fault.width_m``."""
         return ".".join(((self.group,) if self.group else ()) + self.names)
 
-    def dotted(self) -> list[str]:
-        """The path once per table it covers: ``bearings.1.clearance_m``, ... [-]."""
+    def dotted(self, n_tables: int = N_NUMBERED) -> list[str]:
+        """The path once per table it covers on a machine of ``n_tables`` bearings:
+        ``bearings.1.clearance_m``, ... [-]."""
         if self.group is None:
             return [self.field]
-        return [".".join((self.group, str(n), *self.names)) for n in self.numbers]
+        return [".".join((self.group, str(n), *self.names)) for n in self.numbers_of(n_tables)]
 
 
 def parse_path(text: str, *, need_index: bool = False) -> ConfigPath:

@@ -111,7 +111,14 @@ def _set(data: dict[str, Any], path: str, value: Any) -> None:
     ref = resolve_path(path)
     head, *rest = ref.field.split(".")
     if ref.bearings:
+        # ``[*]`` covers the machine's bearings (two on CWRU's rig, four on the gearbox).
         for number in ref.bearings:
+            if number > len(data[head]):
+                if len(ref.bearings) > 1:
+                    continue
+                raise ConfigError(
+                    f"{path}: the machine has {len(data[head])} bearings, got {head} {number}"
+                )
             target = data[head][number - 1]
             for part in rest[:-1]:
                 target = target.setdefault(part, {})

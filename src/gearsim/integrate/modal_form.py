@@ -266,7 +266,7 @@ def output_matrix(model: CompiledModel) -> np.ndarray:
 def active_inputs(model: CompiledModel) -> np.ndarray:
     """Indices of the reduced inputs that can be non-zero for ``model`` (the unbalance and
     the speed-change inertia only where present)."""
-    idx = list(range(U_MESH + 1))
+    idx = [*range(2 * model.bear_i.shape[0]), U_MESH]
     mf = model.mesh_f
     if mf[layout.MF_UNB_IN] != 0.0 or mf[layout.MF_UNB_OUT] != 0.0:
         idx += [U_UNB, U_UNB + 1, U_UNB + 2, U_UNB + 3]

@@ -37,12 +37,12 @@ class CompiledModel:
         Constant forces and torques: gravity, drive and load torque [N, N m].
     f_alpha : ndarray (34,)
         Torque per unit output-shaft acceleration (varying speed) [N m s^2/rad].
-    bear_i, bear_f : ndarray (4, 6) int, (4, 11) float
+    bear_i, bear_f : ndarray (n_bearings, 6) int, (n_bearings, 11) float
         Bearings: DOF indices, balls and rows; Hertz constant, clearance, cage ratio,
         slip-table scale, linearised stiffness (slots ``BI_*``, ``BF_*``).
-    ball_cs : ndarray (4, 2, n_balls)
+    ball_cs : ndarray (n_bearings, 2, n_balls)
         cos and sin of each ball's nominal place in its cage [-].
-    slip : ndarray (4, n_knots, n_balls)
+    slip : ndarray (n_bearings, n_knots, n_balls)
         Random slip of each ball, one knot per ball pass [rad].
     fault_i, fault_f : ndarray (4,) int, (10,) float
         The localised fault (slots ``FI_*``, ``FF_*``); zeros without one.

@@ -1,4 +1,4 @@
-"""Assembly of the linear structure: masses, springs and dampers of the 34-DOF model.
+"""Assembly of the linear structure: masses, springs and dampers of a machine's model.
 
 Every linear element is a spring-damper along a generalised direction g (a vector over the
 DOF): it adds k g g^T to K and c g g^T to C. A two-DOF element between i and j has
@@ -15,13 +15,14 @@ References
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from gearsim.config.models import SimulationConfig
-from gearsim.model.dofs import DOF_MAP, DofMap
+from gearsim.model.dofs import DofMap, machine_dof_map
 
 __all__ = ["LinearStructure", "assemble_structure", "base_radii_m", "linear_stiffness"]
 
@@ -33,15 +34,15 @@ class LinearStructure:
     Attributes
     ----------
     dofs : DofMap
-    mass : ndarray, shape (34,)
+    mass : ndarray, shape (n,)
         Diagonal of the mass matrix [kg or kg m^2].
-    stiffness : ndarray, shape (34, 34)
+    stiffness : ndarray, shape (n, n)
         Structural stiffness K without the bearing contacts and the gear mesh [N/m, N m/rad].
-    damping : ndarray, shape (34, 34)
+    damping : ndarray, shape (n, n)
         Damping C including the mesh and bearing dampers [N s/m, N m s/rad].
-    mesh_direction : ndarray, shape (34,)
+    mesh_direction : ndarray, shape (n,)
         g of the gear mesh: its compression is g . q [m].
-    constant_force : ndarray, shape (34,)
+    constant_force : ndarray, shape (n,)
         Drive and load torques and gravity [N, N m].
     """
 
@@ -73,32 +74,25 @@ def _between(n: int, i: int, j: int | None) -> np.ndarray:
 
 
 def assemble_structure(config: SimulationConfig) -> LinearStructure:
-    """Masses, linear springs and dampers, mesh direction and constant loads of ``config``."""
-    d = DOF_MAP
+    """Masses, linear springs and dampers, mesh direction and constant loads of ``config``.
+
+    The elements of its machine (``config.layout``, ``gearsim.config.machine``), in this
+    order: the torsional links shaft by shaft, each body on its shaft's bearing stations,
+    the bearings' dampers, pedestals and sprung masses (Table 2), the mesh damper.
+    """
+    machine = config.layout
+    d = machine_dof_map(machine)
     n = d.n
-    rig = config.rig
     mass = np.zeros(n)
     k = np.zeros((n, n))
     c = np.zeros((n, n))
 
-    inertia = {
-        "theta_flywheel1": rig.flywheel_inertia_kg_m2[0],
-        "theta_flywheel2": rig.flywheel_inertia_kg_m2[1],
-        "theta_shaft1": rig.shaft_station_inertia_kg_m2[0],
-        "theta_shaft2": rig.shaft_station_inertia_kg_m2[1],
-        "theta_shaft3": rig.shaft_station_inertia_kg_m2[2],
-        "theta_shaft4": rig.shaft_station_inertia_kg_m2[3],
-        "theta_pinion": rig.pinion_inertia_kg_m2,
-        "theta_gear": rig.gear_inertia_kg_m2,
-        "theta_encoder1": rig.encoder_inertia_kg_m2,
-        "theta_encoder2": rig.encoder_inertia_kg_m2,
-        "x_pinion": rig.pinion_mass_kg,
-        "y_pinion": rig.pinion_mass_kg,
-        "x_gear": rig.gear_mass_kg,
-        "y_gear": rig.gear_mass_kg,
-    }
-    for name, value in inertia.items():
-        mass[d.index(name)] = value
+    for shaft in machine.shafts:
+        for station in shaft.stations:
+            mass[d.index(f"theta_{station.name}")] = station.inertia_kg_m2
+    for body in machine.bodies:
+        mass[d.index(f"x_{body.station}")] = body.mass_kg
+        mass[d.index(f"y_{body.station}")] = body.mass_kg
     for b, support in enumerate(config.supports, start=1):
         mass[d.bearing(b, "x_shaft")] = support.shaft_station_mass_kg
         mass[d.bearing(b, "y_shaft")] = support.shaft_station_mass_kg
@@ -115,42 +109,35 @@ def assemble_structure(config: SimulationConfig) -> LinearStructure:
         lighter = min(mass[d.index(a)], mass[d.index(b)])
         return 2.0 * ratio * math.sqrt(stiffness * lighter)
 
-    # Torsional chains (Table 1). Index 0: input side, 1: output side.
-    k_ts = rig.shaft_torsional_stiffness_nm_per_rad
-    zeta_t = rig.shaft_torsional_damping_ratio
-    chains = (
-        ("theta_flywheel1", "theta_shaft1", "theta_pinion", "theta_shaft2", "theta_encoder1", 0),
-        ("theta_flywheel2", "theta_shaft4", "theta_gear", "theta_shaft3", "theta_encoder2", 1),
-    )
-    for fly, s_out, body, s_in, enc, side in chains:
-        spring(
-            fly,
-            s_out,
-            rig.coupling_stiffness_nm_per_rad[side],
-            rig.coupling_damping_nm_s_per_rad[side],
-        )
-        spring(s_out, body, k_ts, ratio_damping(s_out, body, k_ts, zeta_t))
-        spring(body, s_in, k_ts, ratio_damping(body, s_in, k_ts, zeta_t))
-        spring(s_in, enc, rig.encoder_stiffness_nm_per_rad, rig.encoder_damping_nm_s_per_rad)
+    # Torsional chains (Table 1): segments and couplings between successive stations.
+    for shaft in machine.shafts:
+        for link, (st_a, st_b) in zip(shaft.links, itertools.pairwise(shaft.stations), strict=True):
+            theta_a, theta_b = f"theta_{st_a.name}", f"theta_{st_b.name}"
+            stiffness = link.stiffness_nm_per_rad
+            damping = (
+                ratio_damping(theta_a, theta_b, stiffness, link.damping_ratio)
+                if link.damping_nm_s_per_rad is None
+                else link.damping_nm_s_per_rad
+            )
+            spring(theta_a, theta_b, stiffness, damping)
 
-    # Gear bodies on their shaft stations (k_S), both directions.
-    k_s = rig.gear_shaft_stiffness_n_per_m
-    for body, stations in (("pinion", (1, 2)), ("gear", (3, 4))):
+    # Bodies (gears, rotors) on their shaft's two bearing stations (k_S), both directions.
+    for body in machine.bodies:
+        k_s = body.shaft_stiffness_n_per_m
         for axis in ("x", "y"):
-            a = f"{axis}_{body}"
-            if rig.gear_shaft_coupling == "beam":
+            a = f"{axis}_{body.station}"
+            if body.coupling == "beam":
                 # The body's deflection from the chord of its two stations (mid-span).
                 g = _between(n, d.index(a), None)
-                for b in stations:
+                for b in body.bearings:
                     g[d.index(f"{axis}_shaft{b}")] = -0.5
                 # Critical damping of the body on the shaft's stiffness k_S.
-                zeta = rig.gear_shaft_damping_ratio
                 _add(k, g, k_s)
-                _add(c, g, 2.0 * zeta * math.sqrt(k_s * mass[d.index(a)]))
+                _add(c, g, 2.0 * body.damping_ratio * math.sqrt(k_s * mass[d.index(a)]))
             else:
-                for b in stations:
+                for b in body.bearings:
                     s = f"{axis}_shaft{b}"
-                    spring(a, s, k_s, ratio_damping(a, s, k_s, rig.gear_shaft_damping_ratio))
+                    spring(a, s, k_s, ratio_damping(a, s, k_s, body.damping_ratio))
 
     # Bearings (damping only; contacts are nonlinear), pedestals, sprung masses (Table 2).
     for b, (bearing, support) in enumerate(zip(config.bearings, config.supports, strict=True), 1):
@@ -170,21 +157,28 @@ def assemble_structure(config: SimulationConfig) -> LinearStructure:
         )
 
     # Gear mesh direction and damping (Eqs. 30-31); its stiffness varies and is in the kernel.
-    r_bp, r_bg = base_radii_m(config)
     g_mesh = np.zeros(n)
-    g_mesh[d.index("theta_pinion")] = r_bp
-    g_mesh[d.index("theta_gear")] = -r_bg
-    g_mesh[d.index("y_pinion")] = -1.0
-    g_mesh[d.index("y_gear")] = 1.0
-    _add(c, g_mesh, config.gears.mesh_damping_n_s_per_m)
-
-    # Drive torque balances the load through the mesh; gravity along -y.
-    force = np.zeros(n)
     load = config.operating.load_torque_nm
-    force[d.index("theta_flywheel1")] = load * r_bp / r_bg
-    force[d.index("theta_flywheel2")] = -load
+    drive = load
+    pair = machine.gear_pair
+    if pair is not None:
+        r_bp, r_bg = base_radii_m(config)
+        g_mesh[d.index(f"theta_{pair.pinion}")] = r_bp
+        g_mesh[d.index(f"theta_{pair.gear}")] = -r_bg
+        g_mesh[d.index(f"y_{pair.pinion}")] = -1.0
+        g_mesh[d.index(f"y_{pair.gear}")] = 1.0
+        _add(c, g_mesh, config.gears.mesh_damping_n_s_per_m)
+        drive = load * r_bp / r_bg
+
+    # Drive torque balances the load (through the mesh); gravity and radial loads along -y.
+    force = np.zeros(n)
+    force[d.index(f"theta_{machine.drive_station}")] += drive
+    force[d.index(f"theta_{machine.load_station}")] -= load
     for i in d.vertical:
-        force[i] -= mass[i] * rig.gravity_m_s2
+        force[i] -= mass[i] * machine.gravity_m_s2
+    for b, site in enumerate(machine.bearings, start=1):
+        if site.radial_load_n:
+            force[d.bearing(b, "y_shaft")] -= site.radial_load_n
 
     return LinearStructure(
         dofs=d,
@@ -209,10 +203,10 @@ def linear_stiffness(
     structure : LinearStructure
     mean_mesh_stiffness_n_per_m : float
         Mean mesh stiffness along the line of action [N/m].
-    bearing_dofs : ndarray (4, >= 4) int
+    bearing_dofs : ndarray (n_bearings, >= 4) int
         Per bearing: DOF of the shaft station x, y and of the pedestal x, y (the first four
         slots of the packed ``bear_i``).
-    bearing_stiffness : ndarray (4, 2, 2)
+    bearing_stiffness : ndarray (n_bearings, 2, 2)
         Stiffness of each bearing between its shaft station and pedestal, (x, y) [N/m].
     """
     k = structure.stiffness.copy()

@@ -30,7 +30,6 @@ from gearsim.model.assembly import (
     linear_stiffness,
 )
 from gearsim.model.blas import single_threaded_blas
-from gearsim.model.dofs import DOF_MAP
 from gearsim.model.equilibrium import linearise_bearings, solve_static_equilibrium
 from gearsim.model.mesh_table import mesh_stiffness_for_config
 from gearsim.physics.bearing_kinematics import ball_spin_speed_hz, cage_speed_hz
@@ -60,9 +59,10 @@ _FAULT_CODES = {
 }
 
 
-def shaft_rotation_sign(bearing: int) -> float:
-    """+1 for the input shaft (bearings 1-2), -1 for the counter-rotating output shaft."""
-    return 1.0 if bearing in (1, 2) else -1.0
+def shaft_rotation_sign(config: SimulationConfig, bearing: int) -> float:
+    """+1 where the shaft of ``bearing`` turns counter-clockwise (the UNSW input shaft,
+    bearings 1-2), -1 where it turns clockwise (the counter-rotating output shaft)."""
+    return 1.0 if config.shaft_ratio_of_bearing(bearing) > 0 else -1.0
 
 
 def _mesh_stiffness_table(config: SimulationConfig) -> tuple[np.ndarray, int]:
@@ -154,8 +154,9 @@ def _compile(config: SimulationConfig) -> CompiledModel:
     t_start = arrays.t_start_s
     q_healthy = solve_static_equilibrium(arrays, t_start)
     bear_i = arrays.bear_i
-    load_zone = np.zeros(4)
-    for b in range(4):
+    n_bear = bear_i.shape[0]
+    load_zone = np.zeros(n_bear)
+    for b in range(n_bear):
         dx = q_healthy[bear_i[b, kn.BI_XS]] - q_healthy[bear_i[b, kn.BI_XP]]
         dy = q_healthy[bear_i[b, kn.BI_YS]] - q_healthy[bear_i[b, kn.BI_YP]]
         load_zone[b] = math.atan2(dy, dx)
@@ -175,7 +176,7 @@ def _compile(config: SimulationConfig) -> CompiledModel:
         rough_profile=rough_profile,
     )
     k_lin = linearise_bearings(placed, q_healthy, t_start)
-    for b in range(4):
+    for b in range(n_bear):
         bear_f[b, kn.BF_KXX] = k_lin[b, 0, 0]
         bear_f[b, kn.BF_KXY] = k_lin[b, 0, 1]
         bear_f[b, kn.BF_KYX] = k_lin[b, 1, 0]
@@ -206,16 +207,21 @@ def assemble_arrays(config: SimulationConfig) -> CompiledModel:
     ang_tab, ang_f = shaft_angle_table(config, t_start, t_end)
     bear_i, bear_f, ball_cs, slip = _pack_bearings(
         config,
+        structure,
         theta_start=float(ang_tab[0, 0]),
         theta_span=float(ang_tab[-1, 0] - ang_tab[0, 0]),
         rng=stream_rng(config.seed, SeedStream.SLIP),
     )
     mesh_i, mesh_f, k_table, te_knots = _pack_mesh(
-        config, t_start, t_end - t_start, stream_rng(config.seed, SeedStream.TRANSMISSION_ERROR)
+        config,
+        structure,
+        t_start,
+        t_end - t_start,
+        stream_rng(config.seed, SeedStream.TRANSMISSION_ERROR),
     )
     return CompiledModel(
         config=config,
-        dofs=DOF_MAP,
+        dofs=structure.dofs,
         structure=structure,
         t_start_s=t_start,
         n_settle=n_settle,
@@ -227,6 +233,7 @@ def assemble_arrays(config: SimulationConfig) -> CompiledModel:
         ball_cs=ball_cs,
         slip=slip,
         fault_i=np.zeros(4, dtype=np.int64),
+        load_zone_rad=np.zeros(len(config.bearings)),
         fault_f=np.zeros(kn.FF_SIZE),
         rough_i=np.zeros(2, dtype=np.int64),
         rough_f=np.zeros(2),
@@ -273,15 +280,20 @@ def hertz_constant_n_per_m1_5(bearing: BearingConfig) -> float:
 
 
 def _pack_bearings(
-    config: SimulationConfig, theta_start: float, theta_span: float, rng: np.random.Generator
+    config: SimulationConfig,
+    structure: LinearStructure,
+    theta_start: float,
+    theta_span: float,
+    rng: np.random.Generator,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """bear_i, bear_f, ball_cs and the slip table; every angle a multiple of the output
+    """bear_i, bear_f, ball_cs and the slip table; every angle a multiple of the reference
     shaft's (``theta_start`` and ``theta_span`` of the run [rad])."""
-    d = DOF_MAP
+    d = structure.dofs
+    n_bear = len(config.bearings)
     n_max = max(b.n_balls_per_row for b in config.bearings)
-    bear_i = np.zeros((4, 6), dtype=np.int64)
-    bear_f = np.zeros((4, kn.BF_SIZE))
-    ball_cs = np.zeros((4, 2, n_max))  # cos, sin of each ball's place in the cage
+    bear_i = np.zeros((n_bear, 6), dtype=np.int64)
+    bear_f = np.zeros((n_bear, kn.BF_SIZE))
+    ball_cs = np.zeros((n_bear, 2, n_max))  # cos, sin of each ball's place in the cage
     for b, bearing in enumerate(config.bearings):
         number = b + 1
         bear_i[b, kn.BI_XS] = d.bearing(number, "x_shaft")
@@ -290,7 +302,7 @@ def _pack_bearings(
         bear_i[b, kn.BI_YP] = d.bearing(number, "y_pedestal")
         bear_i[b, kn.BI_NBALLS] = bearing.n_balls_per_row
         bear_i[b, kn.BI_NROWS] = bearing.n_rows
-        cage_ratio = shaft_ratio(config, number) * cage_speed_hz(
+        cage_ratio = config.shaft_ratio_of_bearing(number) * cage_speed_hz(
             1.0, bearing.ball_diameter_m, bearing.pitch_diameter_m, bearing.contact_angle_deg
         )
         bear_f[b, kn.BF_KB] = hertz_constant_n_per_m1_5(bearing)
@@ -304,7 +316,7 @@ def _pack_bearings(
         ball_cs[b, 0, : bearing.n_balls_per_row] = np.cos(angles)
         ball_cs[b, 1, : bearing.n_balls_per_row] = np.sin(angles)
     n_knots = int(math.ceil(theta_span * bear_f[:, kn.BF_SLIP_PER_RAD].max())) + 3
-    slip = np.zeros((4, n_knots, n_max))
+    slip = np.zeros((n_bear, n_knots, n_max))
     for b, bearing in enumerate(config.bearings):
         slip[b, :, : bearing.n_balls_per_row] = slip_offset_knots_rad(
             rng, n_knots, bearing.n_balls_per_row, config.slip.slip_percent
@@ -313,22 +325,37 @@ def _pack_bearings(
 
 
 def _pack_mesh(
-    config: SimulationConfig, t_start: float, span: float, rng: np.random.Generator
+    config: SimulationConfig,
+    structure: LinearStructure,
+    t_start: float,
+    span: float,
+    rng: np.random.Generator,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """mesh_i, mesh_f, the mesh-stiffness table and the TE noise knots (gear mesh,
-    transmission error and unbalance), for a run of ``span`` seconds from ``t_start``."""
-    d = DOF_MAP
+    transmission error and unbalance), for a run of ``span`` seconds from ``t_start``.
+
+    The two body slots of the force field are the machine's bodies: the first turns
+    forwards at its shaft's ratio, the second (if any) backwards with the reference shaft.
+    A machine without gears has a null mesh: zero stiffness, damping and transmission
+    error, so its mesh force is exactly zero, and the second slot repeats the first body
+    with no unbalance.
+    """
+    d = structure.dofs
+    machine = config.layout
+    if machine.gear_pair is None:
+        return _pack_no_mesh(config, structure)
     gears = config.gears
     r_bp, r_bg = base_radii_m(config)
     k_table, table_cycles = _mesh_stiffness_table(config)
+    pinion, gear = machine.gear_pair.pinion, machine.gear_pair.gear
     mesh_i = np.array(
         [
-            d.index("theta_pinion"),
-            d.index("theta_gear"),
-            d.index("y_pinion"),
-            d.index("y_gear"),
-            d.index("x_pinion"),
-            d.index("x_gear"),
+            d.index(f"theta_{pinion}"),
+            d.index(f"theta_{gear}"),
+            d.index(f"y_{pinion}"),
+            d.index(f"y_{gear}"),
+            d.index(f"x_{pinion}"),
+            d.index(f"x_{gear}"),
         ],
         dtype=np.int64,
     )
@@ -349,24 +376,33 @@ def _pack_mesh(
     mesh_f[kn.MF_NOISE_T0] = t_start
     mesh_f[kn.MF_NOISE_RATE] = gears.te_noise_rate_hz
     mesh_f[kn.MF_TABLE_CYCLES] = table_cycles
-    rig = config.rig
-    mesh_f[kn.MF_UNB_IN] = rig.unbalance_kg_m[0]
-    mesh_f[kn.MF_UNB_IN_PHASE] = math.radians(rig.unbalance_phase_deg[0])
-    mesh_f[kn.MF_UNB_OUT] = rig.unbalance_kg_m[1]
-    mesh_f[kn.MF_UNB_OUT_PHASE] = math.radians(rig.unbalance_phase_deg[1])
+    first, second = (machine.bodies + machine.bodies)[:2]
+    mesh_f[kn.MF_UNB_IN] = first.unbalance_kg_m
+    mesh_f[kn.MF_UNB_IN_PHASE] = math.radians(first.unbalance_phase_deg)
+    mesh_f[kn.MF_UNB_OUT] = second.unbalance_kg_m
+    mesh_f[kn.MF_UNB_OUT_PHASE] = math.radians(second.unbalance_phase_deg)
     return mesh_i, mesh_f, k_table, te_knots
 
 
-def shaft_ratio(config: SimulationConfig, bearing: int) -> float:
-    """Signed angle of the shaft of ``bearing`` per radian of the output shaft [-].
-
-    The input shaft turns z_gear / z_pinion times as fast, in the other direction; angles in
-    the model's x-y plane are positive counter-clockwise, the input shaft's direction.
-    """
-    gears = config.gears
-    if bearing in (1, 2):
-        return gears.n_teeth_gear / gears.n_teeth_pinion
-    return -1.0
+def _pack_no_mesh(
+    config: SimulationConfig, structure: LinearStructure
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The mesh arrays of a machine without gears: a null mesh on its one body."""
+    d = structure.dofs
+    machine = config.layout
+    body = machine.bodies[0]
+    rotor = [d.index(f"theta_{body.station}"), d.index(f"y_{body.station}")]
+    x = d.index(f"x_{body.station}")
+    mesh_i = np.array([rotor[0], rotor[0], rotor[1], rotor[1], x, x], dtype=np.int64)
+    mesh_f = np.zeros(kn.MF_SIZE)
+    mesh_f[kn.MF_TEETH_OUT] = 1.0
+    mesh_f[kn.MF_TEETH_IN] = 1.0
+    mesh_f[kn.MF_IN_RATIO] = abs(machine.station_shaft(body.station).speed_ratio)
+    mesh_f[kn.MF_TABLE_CYCLES] = 1.0
+    mesh_f[kn.MF_NOISE_RATE] = 1.0
+    mesh_f[kn.MF_UNB_IN] = body.unbalance_kg_m
+    mesh_f[kn.MF_UNB_IN_PHASE] = math.radians(body.unbalance_phase_deg)
+    return mesh_i, mesh_f, np.zeros(2), np.zeros(1)
 
 
 def shaft_angle_table(
@@ -399,23 +435,19 @@ def inertia_torque_coefficients(config: SimulationConfig, structure: LinearStruc
     free rotation, so the profile is followed without drift.
     """
     d = structure.dofs
-    ratio_in = config.gears.n_teeth_gear / config.gears.n_teeth_pinion
+    machine = config.layout
+    drive_shaft = machine.station_shaft(machine.drive_station)
+    ratio_drive = abs(drive_shaft.speed_ratio)
     coeff = np.zeros(d.n)
     drive = 0.0
-    for i, name in enumerate(d.names):
-        if not name.startswith("theta_"):
-            continue
-        input_side = name in (
-            "theta_flywheel1",
-            "theta_shaft1",
-            "theta_pinion",
-            "theta_shaft2",
-            "theta_encoder1",
-        )
-        ratio = ratio_in if input_side else 1.0
-        coeff[i] = -structure.mass[i] * ratio
-        drive += structure.mass[i] * ratio * (1.0 if input_side else 1.0 / ratio_in)
-    coeff[d.index("theta_flywheel1")] += drive
+    for shaft in machine.shafts:
+        ratio = abs(shaft.speed_ratio)
+        on_drive_shaft = shaft.name == drive_shaft.name
+        for station in shaft.stations:
+            i = d.index(f"theta_{station.name}")
+            coeff[i] = -structure.mass[i] * ratio
+            drive += structure.mass[i] * ratio * (1.0 if on_drive_shaft else 1.0 / ratio_drive)
+    coeff[d.index(f"theta_{machine.drive_station}")] += drive
     return coeff
 
 
@@ -448,7 +480,7 @@ def _pack_roughness(
     rough_i[kn.RI_BEARING] = b
     rough_f[kn.RF_ORIGIN] = load_zone_rad[b] + math.radians(rough.arc_start_deg)
     if rough.race == "inner":
-        rough_f[kn.RF_SHAFT_RATIO] = shaft_ratio(config, rough.bearing)
+        rough_f[kn.RF_SHAFT_RATIO] = config.shaft_ratio_of_bearing(rough.bearing)
     return rough_i, rough_f, rough_profile
 
 
@@ -464,9 +496,9 @@ def _pack_fault(
         return fault_i, ff
     b = fault.bearing - 1
     bearing = config.bearings[b]
-    sign = shaft_rotation_sign(fault.bearing)
+    sign = shaft_rotation_sign(config, fault.bearing)
     r_i, r_o = race_radii_m(bearing.ball_diameter_m, bearing.pitch_diameter_m)
-    ratio = shaft_ratio(config, fault.bearing)
+    ratio = config.shaft_ratio_of_bearing(fault.bearing)
     position = load_zone_rad[b] + sign * math.radians(fault.position_deg)
     fault_i[kn.FI_KIND] = _FAULT_CODES[fault.kind]
     fault_i[kn.FI_BEARING] = b
@@ -503,7 +535,7 @@ def state_matrix(model: CompiledModel) -> np.ndarray:
     bearings = np.stack(
         [
             np.array([[bf[b, kn.BF_KXX], bf[b, kn.BF_KXY]], [bf[b, kn.BF_KYX], bf[b, kn.BF_KYY]]])
-            for b in range(4)
+            for b in range(bf.shape[0])
         ]
     )
     k = linear_stiffness(s, model.mesh_f[kn.MF_K_MEAN], model.bear_i, bearings)

@@ -1,4 +1,9 @@
-"""The named map of the model's 34 degrees of freedom.
+"""The named map of a machine's degrees of freedom (34 on the paper's UNSW gearbox).
+
+The order: every station's rotation (shaft by shaft, along each chain), every body's x and
+y, then per bearing b its shaft station's x and y, its pedestal's x and y and its housing's
+sprung mass y (``x_shaft<b>``, ``y_shaft<b>``, ``x_pedestal<b>``, ``y_pedestal<b>``,
+``y_casing<b>``).
 
 Rotational DOF are deviations from the nominal rigid-body rotation, each measured positive
 in its own shaft's direction of rotation [rad]. Translational DOF are displacements from the
@@ -8,8 +13,12 @@ unloaded position [m]; y is vertical and is the gears' line of action, x horizon
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-__all__ = ["DOF_MAP", "DofMap"]
+if TYPE_CHECKING:
+    from gearsim.config.machine import MachineConfig
+
+__all__ = ["DOF_MAP", "DofMap", "machine_dof_map"]
 
 _ROTATIONAL = (
     "theta_flywheel1",
@@ -34,7 +43,7 @@ class DofMap:
     Attributes
     ----------
     names : tuple of str
-        The 34 names in state order; per-bearing names end with the bearing number 1..4.
+        The names in state order; per-bearing names end with the bearing number 1...
     """
 
     names: tuple[str, ...]
@@ -53,7 +62,7 @@ class DofMap:
 
     def bearing(self, bearing: int, quantity: str) -> int:
         """Index of a per-bearing DOF: ``quantity`` in x_shaft, y_shaft, x_pedestal,
-        y_pedestal, y_casing; ``bearing`` 1..4."""
+        y_pedestal, y_casing; ``bearing`` 1.."""
         return self.index(f"{quantity}{bearing}")
 
     @property
@@ -67,11 +76,19 @@ class DofMap:
         return tuple(i for i, n in enumerate(self.names) if n.startswith("y_"))
 
 
-def _build() -> DofMap:
-    names = list(_ROTATIONAL) + list(_GEARS)
-    for b in range(1, 5):
+def _build(rotational: tuple[str, ...], bodies: tuple[str, ...], n_bearings: int) -> DofMap:
+    names = list(rotational) + list(bodies)
+    for b in range(1, n_bearings + 1):
         names += [f"{q}{b}" for q in _PER_BEARING]
     return DofMap(tuple(names))
 
 
-DOF_MAP: DofMap = _build()
+def machine_dof_map(machine: MachineConfig) -> DofMap:
+    """The DOF of ``machine``, in the order of the module's docstring."""
+    rotational = tuple(f"theta_{st.name}" for shaft in machine.shafts for st in shaft.stations)
+    bodies = tuple(f"{axis}_{body.station}" for body in machine.bodies for axis in ("x", "y"))
+    return _build(rotational, bodies, len(machine.bearings))
+
+
+#: The 34 DOF of the UNSW gearbox (``gearsim.config.machine.unsw_machine``).
+DOF_MAP: DofMap = _build(_ROTATIONAL, _GEARS, 4)

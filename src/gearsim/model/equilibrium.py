@@ -57,7 +57,7 @@ def _linear_guess(model: CompiledModel) -> np.ndarray:
         model.structure,
         model.mesh_f[layout.MF_K_MEAN],
         model.bear_i,
-        np.tile(1.5e8 * np.eye(2), (4, 1, 1)),
+        np.tile(1.5e8 * np.eye(2), (model.bear_i.shape[0], 1, 1)),
     )
     free = np.arange(1, n)
     q = np.zeros(n)
@@ -143,7 +143,7 @@ def _newton(
 
 
 def linearise_bearings(model: CompiledModel, q: np.ndarray, t: float) -> np.ndarray:
-    """Contact stiffness of each healthy bearing about ``q``, shape (4, 2, 2) [N/m].
+    """Contact stiffness of each healthy bearing about ``q``, shape (n_bearings, 2, 2) [N/m].
 
     The Jacobian of the ball forces on the pedestal with respect to the shaft-to-pedestal
     displacement, by central differences, averaged over eight cage positions across one
@@ -152,9 +152,10 @@ def linearise_bearings(model: CompiledModel, q: np.ndarray, t: float) -> np.ndar
     n = q.shape[0]
     no_fault = np.zeros_like(model.fault_i)
     zeros = np.zeros(n)
-    out = np.zeros((4, 2, 2))
+    n_bear = model.bear_i.shape[0]
+    out = np.zeros((n_bear, 2, 2))
     step = 1e-9
-    for b in range(4):
+    for b in range(n_bear):
         xs, ys = model.bear_i[b, layout.BI_XS], model.bear_i[b, layout.BI_YS]
         xp, yp = model.bear_i[b, layout.BI_XP], model.bear_i[b, layout.BI_YP]
         omega_out = forces.shaft_motion(t, model.ang_tab, model.ang_f)[1]
