@@ -87,3 +87,60 @@ def test_vectorised_search_equals_the_loop(seed, n, top_hz, blank) -> None:
     # beyond the spectrum, or on no usable bin).
     assert any(not math.isnan(v[0]) for v in flat)
     assert any(math.isnan(v[0]) and v[3] for v in flat)
+
+
+def test_reported_cell_is_where_the_comb_is_strongest() -> None:
+    # Cell 0 has the smallest capped p (five moderate lines at the cap or near it), cell 1 the
+    # comb itself (four harmonics 230 decades strong, the fifth absent), cell 2 one strong
+    # line alone and cell 3 does not pass. The reported cell is the comb's; one line alone
+    # cannot carry a cell (each -ln p is trimmed at the cell's second-largest).
+    p_cell = np.array([7e-18, 7e-16, 1e-12, 1e-3])
+    nlp_h = np.array(
+        [
+            [536.0, 16.2, 6.1, 87.3, 76.2],
+            [536.0, 540.4, 548.0, 540.2, 1.1],
+            [2000.0, 9.0, 0.0, 0.0, 0.0],
+            [600.0, 600.0, 600.0, 600.0, 600.0],
+        ]
+    )
+    assert S._comb_cell(p_cell, nlp_h, 1e-10) == 1
+    # No cell passes the level: the cell of smallest p, as the detection test found it.
+    assert S._comb_cell(p_cell, nlp_h, 1e-20) == 0
+
+
+def test_reported_lines_are_the_combs_and_the_detection_is_unchanged() -> None:
+    # A synthetic SES: 1...4 x BPFO at +0.2 % slip, 40 dB over the floor (the fifth harmonic
+    # absent), and a second set of 16 dB lines at -0.6 % on 1...5 x BPFO (whose capped
+    # statistic, five lines at the cap, is the smaller). The outer race's reported harmonics
+    # are the comb's; its p-value is the smallest over the cells, as before.
+    from gearsim.diagnostics.envelope import EnvelopeSpectrum
+
+    rng = np.random.default_rng(3)
+    res, n = 0.1, 12_000
+    freqs = bearing_preset("skf6205").frequencies(29.55)
+    power = rng.exponential(1.0, n)
+    for k in range(1, 5):
+        power[round(k * freqs.bpfo_hz * 1.002 / res)] = 1e4
+    for k in range(1, 6):
+        power[round(k * freqs.bpfo_hz * 0.994 / res)] = 10**1.6
+    ses = EnvelopeSpectrum(np.arange(n) * res, np.sqrt(power), (0.0, np.inf), res)
+    top = S.search_top_hz(ses, freqs)
+    prep = S.prepare(ses, freqs.shaft_hz, top)
+    n_tests = S.count_tests(freqs, res, top)
+    thr = 10.0
+    outer = S.score_prepared(prep, freqs, thr, "s", 1e-4, n_tests)[0]
+    assert outer.family == "outer" and outer.detected
+    found = [e.found_hz for e in outer.harmonics[:4]]
+    assert found == pytest.approx([k * freqs.bpfo_hz * 1.002 for k in range(1, 5)], abs=res)
+    # The capped test itself prefers the cell of the five 16 dB lines: its p is reported.
+    lines = S._family_plan("outer", freqs, prep.top_hz)[2]
+    f_top = max(ln.order * freqs.bpfo_hz for ln in lines)
+    edges = np.linspace(1 - S.SLIP, 1 + S.SLIP, S._n_cells(f_top, res) + 1)
+    nlp = S._cell_lines(prep, lines, freqs.bpfo_hz, edges, res)[2]
+    capped = np.minimum(nlp, -math.log(S._LINE_CAP_P))
+    from gearsim.diagnostics.significance import fisher_p_rows
+
+    p_cell = fisher_p_rows(capped)
+    assert outer.combined_p == pytest.approx(min(1.0, p_cell.min() * n_tests))
+    c_min = int(np.argmin(p_cell))
+    assert edges[c_min + 1] < 0.996  # the moderate lines' cell

@@ -276,9 +276,12 @@ def score_envelope_spectrum(
     bound over those bins. A family's lines are combined by Fisher's method, each line capped
     at p = 1e-5 (so one strong foreign line cannot make a family), for each of its line sets:
     harmonics; with sidebands (inner: +-1x shaft, ball: +-FTF); for the ball also with the odd
-    BSF multiples. The primary harmonics of the ball are the multiples of 2xBSF. The family is
-    detected when min p x n_tests <= false_alarm and it has two significant primary
-    harmonics, or (inner, ball) one and two significant sidebands.
+    BSF multiples. The primary harmonics of the ball are the multiples of 2xBSF. The lines
+    reported are those of the cell where the family's comb is strongest among the cells
+    that pass (:func:`_comb_cell`: trimmed, uncapped Fisher statistic of its primary
+    harmonics). The family is detected when min p x n_tests <= false_alarm and it has two
+    significant primary harmonics, or (inner, ball) one and two significant sidebands, in the
+    reported cell.
     """
     top = search_top_hz(ses, frequencies)
     prep = prepare(ses, frequencies.shaft_hz, top)
@@ -336,6 +339,54 @@ def _cell_lines(
     )
 
 
+def _comb_cell(p_cell: NDArray[np.float64], nlp_h: NDArray[np.float64], level: float) -> int:
+    """The slip cell whose lines a family reports: where its comb is strongest.
+
+    Among the cells that pass the detection level (``p_cell <= level``), the one whose
+    primary harmonics have the largest Fisher statistic with each line's -ln p (uncapped)
+    trimmed at the second-largest of the cell, so that one strong line cannot carry it: the
+    figure the comparison of the families reads (:func:`gearsim.diagnostics.significance
+    .trimmed_fisher_log10`). No passing cell: the cell of smallest p.
+
+    Parameters
+    ----------
+    p_cell : numpy.ndarray, shape (C,)
+        Smallest combined p-value (capped lines) of each cell over the family's line sets [-].
+    nlp_h : numpy.ndarray, shape (C, H)
+        -ln p of each primary harmonic in each cell, uncapped (0 where it was not searched)
+        [-].
+    level : float
+        Per-test detection level, false alarm / number of tests [-].
+
+    Returns
+    -------
+    int
+        Index of the cell.
+
+    Notes
+    -----
+    The capped statistic is the detection test: each line is capped at p = 1e-5, so that one
+    strong foreign line cannot make a family, and it is what the false-alarm control rests on.
+    It is not a good estimate of *where* the comb is: every line of a strong comb sits at the
+    cap, so a cell with five moderate lines (some of them the skirts or neighbours of the
+    comb's lines) beats the cell holding four of the comb's lines at 50 dB with its fifth
+    harmonic absent (measured on CWRU OR007@6_1, kurtogram band: capped p 7e-18 at +0.64 %
+    slip, -ln p of 1...5 x BPFO 536, 16, 6, 87, 76, against 7e-16 at +0.18 %, 536, 540, 548,
+    540 and 1). The attribution refits
+    the family's fundamental from the lines reported and assigns shared lines by distance to
+    it, so it needs the lines of the comb itself. Which cell is reported does not change the
+    family's p-value (the minimum over all cells) or the false-alarm control; the support
+    rule is read on the reported cell's lines.
+    """
+    passing = np.flatnonzero(p_cell <= level)
+    if passing.size == 0 or nlp_h.shape[1] < 2:
+        return int(np.argmin(p_cell))
+    nl = nlp_h[passing]
+    trim = np.sort(nl, axis=1)[:, -2]
+    stat = np.minimum(nl, trim[:, None]).sum(axis=1)
+    return int(passing[int(np.argmax(stat))])
+
+
 def score_prepared(
     prep: _Prepared,
     frequencies: BearingFrequencies,
@@ -374,8 +425,8 @@ def score_prepared(
                 cells = np.flatnonzero(counts == k)
                 rows = capped[cells][mask[cells]].reshape(cells.size, int(k))
                 np.minimum.at(p_cell, cells, fisher_p_rows(rows))
-        c = int(np.argmin(p_cell))
-        p_min = float(p_cell[c])
+        p_min = float(p_cell.min())
+        c = _comb_cell(p_cell, nlp_j[:, roles == "h"], level)
         vals = [
             (float(ratio_j[c, i]), int(bin_j[c, i]), float(nlp_j[c, i]), bool(shaft_j[c, i]))
             for i in range(len(lines))
