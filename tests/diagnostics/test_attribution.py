@@ -243,6 +243,46 @@ def test_a_named_fault_must_be_carried_by_the_random_part(in_random_part, verdic
     assert d.verdict == verdict
 
 
+@pytest.mark.parametrize(
+    ("random_nlp", "verdict"),
+    [
+        # The random part carries outer far above inner: outer is the slipping bearing.
+        ((30.0, 3.0), "outer"),
+        # The random part carries outer, but barely more than inner (about 2 decades):
+        # the two are not told apart there either.
+        ((12.0, 10.0), "uncertain"),
+    ],
+)
+def test_a_periodic_best_family_leaves_the_decision_to_the_random_part(random_nlp, verdict) -> None:
+    # Inner explains the detection view far better than outer, but the random part does not
+    # carry it (periodic content): the bearing fault, if any, is the family the random part
+    # shows, named only when it leads every detected family there by the naming margin.
+    from dataclasses import replace
+
+    from gearsim.diagnostics.decision import decide
+    from gearsim.diagnostics.significance import trimmed_fisher_log10
+
+    f, outer, inner = _outer_and_inner(30.0, 60.0)
+    r_outer, r_inner = _outer_and_inner(*random_nlp)[1:]
+    random = (
+        replace(r_outer, spectrum="random", detected=True),
+        replace(r_inner, spectrum="random", detected=False),
+    )
+    # Three detection views hold the same evidence (the median over the views is theirs).
+    det = ("a", "b", "c")
+    views = {v: (replace(outer, spectrum=v), replace(inner, spectrum=v)) for v in det}
+    views["random"] = random
+    res = dict.fromkeys((*det, "random"), RES)
+    d = decide(views, f, res, 1e-4, detection_views=det, random_view="random")
+    assert d.candidates[0].family == "inner" and d.candidates[0].margin_decades >= 4.0
+    lead = trimmed_fisher_log10([random_nlp[1]] * 2, 10) - trimmed_fisher_log10(
+        [random_nlp[0]] * 2, 10
+    )
+    assert (lead >= 4.0) == (verdict == "outer")
+    assert d.verdict == verdict
+    assert "random part" in d.reason
+
+
 def test_no_detected_family_is_none() -> None:
     from dataclasses import replace
 

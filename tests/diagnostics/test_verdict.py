@@ -267,6 +267,12 @@ REAL = [
     ("cwru/12k_Drive_End_IR007_0_105.mat", None, None, ("inner",)),
     ("cwru/12k_Drive_End_OR007@6_0_130.mat", None, None, ("outer",)),
     ("cwru/12k_Drive_End_OR007@3_0_144.mat", None, None, ("outer",)),
+    # The ball family (fitted +1.8 %) puts 3 and 6 x BSF on 2 and 4 x BPFO: outer is named
+    # only when its lines are those of its own comb (the reported slip cell).
+    ("cwru/12k_Drive_End_OR007@6_1_131.mat", None, None, ("outer",)),
+    # An inner comb in the AR spectra that the random part does not carry; the random part
+    # carries the outer comb: outer (4.5 decades ahead there), never inner.
+    ("cwru/12k_Drive_End_OR014@6_2_199.mat", None, None, ("outer", "uncertain")),
     ("cwru/normal_0_97.mat", None, None, ("none",)),
     ("cwru/12k_Fan_End_IR007_0_278.mat", "FE", SKF6203, ("inner",)),
     ("cwru/12k_Fan_End_OR007@6_0_294.mat", "FE", SKF6203, ("outer",)),
@@ -305,8 +311,14 @@ def test_real_recordings(real_file, name: str, channel, geometry, expected) -> N
         assert ev.n_significant_harmonics >= 2
         assert ev.fitted_hz == pytest.approx(ev.nominal_hz, rel=0.021)
         best = v.candidates[0]
-        assert best.family == v.verdict
         assert best.margin_decades >= naming_margin_decades(v.false_alarm)
+        named = next(c for c in v.candidates if c.family == v.verdict)
+        assert named.detected and named.random_part_detected
+        # The best family is named, or it is periodic content (not in the random part) and
+        # the random part decided.
+        assert best.family == v.verdict or (
+            not best.random_part_detected and "random part" in v.reason
+        )
 
 
 @pytest.mark.real_data

@@ -33,6 +33,15 @@ the families two at a time on the lines that tell them apart:
    (discrete lines removed). A family whose table entry is not ``named_alone`` (the cage,
    whose comb is also a ball fault's cage modulation and part of the outer race's cage
    harmonics) is reported as a candidate, never named.
+6. **The random part decides when the best family is periodic.** When the family that
+   explains the evidence best (by the margin of step 4) is not carried by the random part,
+   its comb is periodic machine content, and the question left is which bearing fault, if
+   any, the random part shows: the detected families that the random part carries too are
+   compared with every detected family (the periodic one among them) on the random part's
+   evidence alone, by the same margin. The random part is the view that discrete/random
+   separation leaves for bearing diagnostics (Randall & Antoni 2011, Sec. 3.1); its
+   evidence is scored at the same family-wise level and number of tests. None such, or none
+   ahead by the margin: ``uncertain``.
 
 References
 ----------
@@ -175,6 +184,41 @@ def _name(
     return best, f"{best} explains the evidence best ({ahead})"
 
 
+def _random_part_decision(
+    periodic: str,
+    detected: Sequence[str],
+    random_det: Mapping[str, bool],
+    residuals: Mapping[tuple[str, str], float],
+    needed: float,
+    reason: str,
+) -> tuple[str, str]:
+    """Step 6 of the module notes, when the family that explains the evidence best is
+    periodic content: the decision on the random part alone (verdict, reason).
+
+    A family detected both in a detection view and in the random part is named when its
+    smallest margin over every other detected family (``periodic`` among them), on the
+    random part's evidence alone (``residuals``: its R(G | F), log10), is at least
+    ``needed``; otherwise, or when no such family exists, the verdict stays ``uncertain``
+    with ``reason``.
+    """
+    bearing = [f for f in detected if random_det.get(f, False)]
+    if not bearing:
+        return "uncertain", reason
+    delta = {
+        (f, g): residuals[g, f] - residuals[f, g] for f in detected for g in detected if f != g
+    }
+    margins = _margins(detected, delta)
+    best = max(bearing, key=lambda f: margins[f][0])
+    margin, rival = margins[best]
+    if margin < needed or not FAULT_FAMILIES[best].named_alone:
+        return "uncertain", reason
+    return best, (
+        f"{periodic} explains the spectra best but is not carried by the signal's random part "
+        f"(periodic content, not a slipping bearing); in the random part {best} is ahead of "
+        f"{rival} by {margin:.1f} decades"
+    )
+
+
 def decide(
     views: Mapping[str, tuple[FamilyEvidence, ...]],
     frequencies: BearingFrequencies,
@@ -209,7 +253,7 @@ def decide(
 
     Notes
     -----
-    See the module notes for the five steps and the reasoning behind the naming margin.
+    See the module notes for the six steps and the reasoning behind the naming margin.
     """
     det_views = list(views) if detection_views is None else list(detection_views)
     detected = [
@@ -239,6 +283,11 @@ def decide(
         best, margin, rival = _best(detected, delta)
         required = random_det[best] if random_view is not None else None
         verdict, reason = _name(best, margin, rival, needed, required)
+        periodic = required is False and margin >= needed and FAULT_FAMILIES[best].named_alone
+        if random_view is not None and periodic:
+            verdict, reason = _random_part_decision(
+                best, detected, random_det, per_view[random_view], needed, reason
+            )
         # Each view alone, by steps 1-4 (the random-part requirement is the record's).
         view_verdicts = tuple(
             (v, _name(*_best(detected, delta_v[v]), needed, None)[0]) for v in views
