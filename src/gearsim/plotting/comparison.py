@@ -154,7 +154,7 @@ def plot_psd_overlay(
         f"shape {result.shape_distance_db:.1f})",
         fontsize=9,
     )
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="best")
     finish(ax.figure, created)
     return ax
 
