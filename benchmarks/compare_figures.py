@@ -8,18 +8,20 @@ accelerometer on the faulty bearing, and compares each with the measured record
 12 kHz, in m/s^2, the fault lines marked. Writes one figure per case and ``summary.json``
 (the numbers of every case) into ``--out-dir``, and prints a table.
 
-The simulated records are sampled at ``--fs`` (default 48 kHz: the model has no anti-aliasing
-filter, so it is sampled fast and brought to the records' 12 kHz by the comparison's polyphase
-resampler, as a data acquisition's analogue filter would), then compared at 12 kHz.
+The simulated records are sampled at ``--fs`` (default 12 kHz, the records' rate; the model
+has no anti-aliasing filter, so a machine with resonances above 6 kHz, as the UNSW rig's
+15.7 kHz casing, is better sampled at 48 kHz and brought to 12 kHz by the comparison's
+polyphase resampler, as a data acquisition's analogue filter would).
 
-Run, once the rig preset exists::
+Run (the docs figures)::
 
     python benchmarks/compare_figures.py --preset cwru
 
-and, until then, on a stand-in (figures not for the docs)::
+and on another machine, e.g. the UNSW rig with the SKF 6205 as a stand-in (figures not for
+the docs)::
 
     python benchmarks/compare_figures.py --preset unsw --set bearings.2.preset=skf6205 \\
-        --out-dir /tmp/compare-standin
+        --fs 48000 --out-dir /tmp/compare-standin
 
 Each case takes a few seconds of simulation. ``--fault-bearing`` names the bearing that
 carries the spall and the sensor (default: the preset's ``fault.bearing``); every ``--set``
@@ -61,7 +63,7 @@ TITLES = {
 
 
 def case_config(
-    preset_name: str, kind: str, extra: dict[str, Any], sets: list[str], fault_bearing: int | None,
+    preset_name: str, kind: str, extra: dict[str, Any], sets: list[str], fault_bearing: str | None,
     fs_hz: float, seed: int,
 ) -> Any:  # fmt: skip
     """The configuration of one case: the preset, the CWRU operating point, the fault, --set."""
@@ -70,12 +72,14 @@ def case_config(
 
     base = updated(preset(preset_name), parse_sets(sets))  # e.g. the bearing geometry first
     bearing = fault_bearing if fault_bearing is not None else base.fault.bearing
-    # The reference speed that turns the faulty bearing at SHAFT_HZ: on a geared rig bearings
-    # 1 and 2 turn with the input shaft (gear ratio z_gear / z_pinion), as gearsim.io reads it.
-    gears = getattr(base, "gears", None)
+    if bearing is not None and str(bearing).isdigit():
+        bearing = int(bearing)
+    # The reference speed that turns the faulty bearing at SHAFT_HZ: on the UNSW gearbox (no
+    # ``machine``) bearings 1 and 2 turn with the input shaft (z_gear / z_pinion faster than
+    # the reference output shaft); a machine's reference shaft is its motor or rotor shaft.
     ratio = 1.0
-    if bearing in (1, 2) and gears is not None:
-        ratio = gears.n_teeth_gear / gears.n_teeth_pinion
+    if getattr(base, "machine", None) is None and bearing in (1, 2):
+        ratio = base.gears.n_teeth_gear / base.gears.n_teeth_pinion
     changes: dict[str, Any] = {
         "operating.output_speed_hz": SHAFT_HZ / ratio,
         "operating.load_torque_nm": LOAD_W / (2.0 * math.pi * SHAFT_HZ / ratio),
@@ -137,8 +141,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--preset", required=True, help="rig preset (cwru once it exists)")
     ap.add_argument("--set", action="append", default=[], metavar="PATH=VALUE")
-    ap.add_argument("--fault-bearing", type=int, default=None, help="1..4 (default the preset's)")
-    ap.add_argument("--fs", type=float, default=48_000.0, help="simulated sampling rate [Hz]")
+    ap.add_argument(
+        "--fault-bearing",
+        default=None,
+        help="1..4 or the machine's name, DE (default the preset's)",
+    )
+    ap.add_argument("--fs", type=float, default=12_000.0, help="simulated sampling rate [Hz]")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument(
         "--band", type=float, nargs=2, metavar=("LOW", "HIGH"), default=None,
@@ -167,7 +175,7 @@ def main() -> None:
                 continue
             summary, fig = done
             out = args.out_dir / f"compare_{name}.png"
-            atomic_savefig(fig, out, dpi=100)
+            atomic_savefig(fig, out, dpi=90)
             plt.close(fig)
             summaries.append(summary)
             lines = {ln["label"]: ln for ln in summary["lines"]}
