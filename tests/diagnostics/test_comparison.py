@@ -96,9 +96,12 @@ def test_an_impulse_train_appears_at_its_rate_in_both_envelope_spectra() -> None
     # No inner-race comb: BPFI (159.9 Hz) sits between BPFO harmonics, at the floor.
     assert bpfi.simulated_db < 6.0 and bpfi.measured_db < 6.0
     assert r.line("2xBPFO").simulated_db > 10.0
-    # 2xBPFI (10.83 orders) is within 1 % of 3xBPFO (10.75): the comb shows there, and says so.
-    assert r.line("2xBPFI").shared_with == ("3xBPFO",) and r.line("2xBPFI").measured_db > 10.0
-    assert bpfo.shared_with == () and bpfi.shared_with == ()
+    # 2xBPFI (10.83 orders) is within 1 % of 3xBPFO (10.75): the comb shows there, and says
+    # so; BPFO and BPFI are within 2 % of cage sidebands of 2xBSF (3.52 and 5.51 orders).
+    assert r.line("2xBPFI").shared_with == ("3xBPFO", "4xBSF+3xFTF")
+    assert r.line("2xBPFI").measured_db > 10.0
+    assert bpfo.shared_with == ("2xBSF-3xFTF",) and bpfi.shared_with == ("2xBSF+2xFTF",)
+    assert r.line("2xBSF").shared_with == () and r.line("FTF").shared_with == ()
     with pytest.raises(KeyError, match="no line 'BPFX'"):
         r.line("BPFX")
 

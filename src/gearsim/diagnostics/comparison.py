@@ -106,9 +106,10 @@ class LineProminence:
     simulated_db, measured_db : float
         That bin over the median of its neighbourhood, 20 log10 of the magnitude ratio [dB].
     shared_with : tuple of str
-        Lines of the other fault families (their harmonics 1 to 5) inside the same search
-        window, which the prominence cannot tell apart: at the SKF 6205, 2xBPFI lies within
-        1 % of 3xBPFO.
+        Lines of the other fault families inside the same search window, which the
+        prominence cannot tell apart: their harmonics (1-5; BSF 1-10), the cage sidebands of
+        2, 4, 6 BSF (+-1-3 FTF) and the shaft sidebands of BPFI 1-3 (+-1-2 shaft). At the
+        SKF 6205, 2xBPFI lies within 1 % of 3xBPFO, BPFO within 2 % of 2xBSF-3xFTF.
     """
 
     label: str
@@ -359,26 +360,48 @@ def _prominence(ses: EnvelopeSpectrum, f_hz: float, shaft_hz: float) -> tuple[fl
     return float(f[i]), float(20.0 * np.log10(max(mag[i], np.finfo(float).tiny) / floor))
 
 
+def _family_of(label: str) -> str:
+    """``BPFO``, ``2xBPFI``, ``2xBSF``, ``FTF`` -> ``outer``, ``inner``, ``ball``, ``cage``."""
+    base = label.split("x")[-1]
+    return {"BPFO": "outer", "BPFI": "inner", "BSF": "ball", "FTF": "cage"}[base]
+
+
+def _family_lines(freqs: BearingFrequencies) -> list[tuple[str, str, float]]:
+    """(family, label, frequency [Hz]) of the lines a fault family puts in an SES.
+
+    Harmonics 1-5 of FTF, BPFO and BPFI, 1-10 of BSF; the cage sidebands (+-1-3 FTF) of
+    2, 4 and 6 BSF; the shaft sidebands (+-1-2 shaft) of BPFI 1-3.
+    """
+
+    def name(h: int, symbol: str) -> str:
+        return symbol if h == 1 else f"{h}x{symbol}"
+
+    out = [("cage", name(h, "FTF"), h * freqs.ftf_hz) for h in range(1, 6)]
+    out += [("ball", name(h, "BSF"), h * freqs.bsf_hz) for h in range(1, 11)]
+    out += [("outer", name(h, "BPFO"), h * freqs.bpfo_hz) for h in range(1, 6)]
+    out += [("inner", name(h, "BPFI"), h * freqs.bpfi_hz) for h in range(1, 6)]
+    for h in (2, 4, 6):
+        for k in (1, 2, 3):
+            for sign in (-1, 1):
+                label = f"{name(h, 'BSF')}{'+' if sign > 0 else '-'}{name(k, 'FTF')}"
+                out.append(("ball", label, h * freqs.bsf_hz + sign * k * freqs.ftf_hz))
+    for h in (1, 2, 3):
+        for k in (1, 2):
+            for sign in (-1, 1):
+                label = f"{name(h, 'BPFI')}{'+' if sign > 0 else '-'}{name(k, 'shaft')}"
+                out.append(("inner", label, h * freqs.bpfi_hz + sign * k * freqs.shaft_hz))
+    return out
+
+
 def _shared_lines(
     label: str, f_hz: float, freqs: BearingFrequencies, half_hz: float
 ) -> tuple[str, ...]:
-    """Harmonics 1-5 of the other fault families within ``half_hz`` of ``f_hz``."""
-    own = label.split("x")[-1]
-    fundamentals = {
-        "FTF": freqs.ftf_hz,
-        "BSF": freqs.bsf_hz,
-        "2xBSF": freqs.two_bsf_hz,
-        "BPFO": freqs.bpfo_hz,
-        "BPFI": freqs.bpfi_hz,
-    }
-    out = []
-    for name, f0 in fundamentals.items():
-        if name.split("x")[-1] == own:
-            continue  # BSF and 2xBSF are one family
-        for h in range(1, 6):
-            if abs(h * f0 - f_hz) <= half_hz:
-                out.append(name if h == 1 else f"{h}x{name}")
-    return tuple(out)
+    """Lines of the other fault families (:func:`_family_lines`) within ``half_hz`` of
+    ``f_hz``."""
+    own = _family_of(label)
+    return tuple(
+        lab for fam, lab, f in _family_lines(freqs) if fam != own and abs(f - f_hz) <= half_hz
+    )
 
 
 def _line_table(freqs: BearingFrequencies) -> list[tuple[str, float]]:
