@@ -261,7 +261,19 @@ def _gearsim_from_config(
     # Revolutions of the bearing's shaft per revolution of the output shaft, whose tacho the
     # file stores: the gear ratio for the input shaft's bearings 1 and 2.
     ratio = 1.0
-    if idx in (1, 2):
+    machine = cfg.get("machine")
+    name = str(idx)
+    if isinstance(machine, dict):
+        # A machine as data: the bearing's shaft turns at |speed_ratio| of the reference.
+        sites = machine.get("bearings") or []
+        site = sites[idx - 1] if 1 <= idx <= len(sites) and isinstance(sites[idx - 1], dict) else {}
+        name = str(site.get("name", idx))
+        for shaft_table in machine.get("shafts") or []:
+            if isinstance(shaft_table, dict) and shaft_table.get("name") == site.get("shaft"):
+                speed_ratio = _scalar(shaft_table.get("speed_ratio", 1.0))
+                if speed_ratio is not None and math.isfinite(speed_ratio) and speed_ratio != 0:
+                    ratio = abs(speed_ratio)
+    elif idx in (1, 2):
         zp, zg = _scalar(gears.get("n_teeth_pinion")), _scalar(gears.get("n_teeth_gear"))
         if zp and zg and math.isfinite(zp) and math.isfinite(zg) and zp > 0 and zg > 0:
             ratio = zg / zp
@@ -277,7 +289,7 @@ def _gearsim_from_config(
         b = bearings[idx - 1]
         try:
             geom = BearingGeometry(
-                f"{idx} (gearsim)",
+                f"{name} ({b['preset']})" if b.get("preset") else f"{name} (gearsim)",
                 int(b["n_balls_per_row"]),
                 float(b["ball_diameter_m"]),
                 float(b["pitch_diameter_m"]),
