@@ -20,8 +20,7 @@ import annotated_types
 import pydantic
 import pytest
 
-from gearsim.config import ConfigError, config_from_dict, preset
-from gearsim.config import gearbox, machine
+from gearsim.config import ConfigError, config_from_dict, gearbox, machine, preset
 from gearsim.config import models as m
 
 #: (model, field): {"ge" | "gt": lower, "le" | "lt": upper}; a tuple field's bounds hold for
