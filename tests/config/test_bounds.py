@@ -101,6 +101,9 @@ BOUNDS: dict[tuple[str, str], dict[str, float]] = {
     ("SupportConfig", "sprung_mass_kg"): {"gt": 0},
     ("SupportConfig", "sprung_stiffness_n_per_m"): {"gt": 0},
     ("SupportConfig", "sprung_damping_n_s_per_m"): {"ge": 0},
+    ("SupportConfig", "horizontal_sprung_mass_kg"): {"gt": 0},
+    ("SupportConfig", "horizontal_sprung_stiffness_n_per_m"): {"gt": 0},
+    ("SupportConfig", "horizontal_sprung_damping_n_s_per_m"): {"ge": 0},
     ("ToothFaultConfig", "size_m"): {"gt": 0, "le": 0.05},
     ("ToothFaultConfig", "width_fraction"): {"gt": 0, "le": 1},
     ("ToothFaultConfig", "position_fraction"): {"ge": 0, "le": 1},
@@ -147,6 +150,15 @@ CONTEXT: dict[tuple[str, str], dict[str, object]] = {
         "speed_table_time_s": (0.0, 1.0),
     },
     ("SamplingConfig", "duration_s"): {"n_samples": None},
+    # The horizontal housing is given whole: mass, stiffness and damping.
+    **{
+        ("SupportConfig", f"horizontal_sprung_{name}"): {
+            "horizontal_sprung_mass_kg": 1.0,
+            "horizontal_sprung_stiffness_n_per_m": 1e9,
+            "horizontal_sprung_damping_n_s_per_m": 1e3,
+        }
+        for name in ("mass_kg", "stiffness_n_per_m", "damping_n_s_per_m")
+    },
     # 64 balls of 7.12 mm need a pitch circle above 64 x 7.12 mm / pi = 145 mm; a ball of
     # 0.2 m a larger pitch; a pitch near 0 a ball smaller still.
     ("BearingConfig", "n_balls_per_row"): {"pitch_diameter_m": 0.2},

@@ -173,3 +173,32 @@ def test_a_rotor_unbalance_makes_the_once_per_revolution_line():
         freqs = np.fft.rfftfreq(x.size, 1.0 / config.sampling.fs_hz)
         lines.append(spectrum[np.argmin(np.abs(freqs - shaft_hz))])
     assert 20 * math.log10(lines[1] / lines[0]) > 20.0
+
+
+def test_a_horizontal_housing_resonance_adds_its_dof_and_mode():
+    # The two-mass mode of support_from_modes, in x: sqrt(k_r (1/m_r + 1/m_p)) / 2 pi; the
+    # bearing couples it to the rest by under 1 % as in y. A horizontal accelerometer then
+    # reads the housing, not the pedestal.
+    base = preset("cwru")
+    k_r = (10.0 / 11.0) * (2 * math.pi * 3000.0) ** 2
+    horizontal = {
+        "supports.1.horizontal_sprung_mass_kg": 1.0,
+        "supports.1.horizontal_sprung_stiffness_n_per_m": k_r,
+        "supports.1.horizontal_sprung_damping_n_s_per_m": 500.0,
+        "sensors": [{"bearing": "DE", "direction": "horizontal"}],
+    }
+    config = updated(base, horizontal)
+    structure = assemble_structure(config)
+    assert structure.dofs.n == assemble_structure(base).dofs.n + 1
+    names = structure.dofs.names
+    assert names.index("x_casing1") == names.index("y_casing1") + 1
+    freqs = np.array(modal_analysis(config).frequencies_hz)
+    assert np.min(np.abs(freqs / 3000.0 - 1.0)) < 0.01
+    assert np.min(np.abs(np.array(modal_analysis(base).frequencies_hz) / 3000.0 - 1.0)) > 0.05
+    from gearsim.integrate.solve import sensor_dofs
+    from gearsim.model.compile import compile_model
+
+    dofs, _ = sensor_dofs(compile_model(updated(config, {"sampling.duration_s": 0.01})))
+    assert [names[i] for i in dofs] == ["x_casing1"]
+    with pytest.raises(ConfigError, match="horizontal_sprung_mass_kg: give the horizontal"):
+        updated(base, {"supports.1.horizontal_sprung_mass_kg": 1.0})

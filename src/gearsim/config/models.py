@@ -240,6 +240,14 @@ class SupportConfig(Frozen):
         Pedestal m_p [kg], k_p [N/m] and c_p [N s/m] to ground, same in x and y (174 Hz).
     sprung_mass_kg, sprung_stiffness_n_per_m, sprung_damping_n_s_per_m : float
         Sprung mass m_r [kg], k_r [N/m], c_r [N s/m] on the pedestal, vertical (15 kHz).
+    horizontal_sprung_mass_kg : float or None
+        A housing resonance in x as well: its sprung mass on the pedestal [kg] (the DOF
+        ``x_casing<k>``, which a horizontal accelerometer then reads). None: none, as in the
+        paper (a horizontal accelerometer reads the pedestal).
+    horizontal_sprung_stiffness_n_per_m : float or None
+        Its stiffness to the pedestal [N/m]; given with the mass.
+    horizontal_sprung_damping_n_s_per_m : float or None
+        Its damping to the pedestal [N s/m]; given with the mass.
     """
 
     shaft_station_mass_kg: PositiveFloat = 1.2638
@@ -249,6 +257,28 @@ class SupportConfig(Frozen):
     sprung_mass_kg: PositiveFloat = 1.0
     sprung_stiffness_n_per_m: PositiveFloat = 8.8826e9
     sprung_damping_n_s_per_m: NonNegativeFloat = 9424.8
+    horizontal_sprung_mass_kg: PositiveFloat | None = None
+    horizontal_sprung_stiffness_n_per_m: PositiveFloat | None = None
+    horizontal_sprung_damping_n_s_per_m: NonNegativeFloat | None = None
+
+    @model_validator(mode="after")
+    def _horizontal_all_or_nothing(self) -> SupportConfig:
+        given = [
+            self.horizontal_sprung_mass_kg,
+            self.horizontal_sprung_stiffness_n_per_m,
+            self.horizontal_sprung_damping_n_s_per_m,
+        ]
+        if any(v is not None for v in given) and any(v is None for v in given):
+            raise ValueError(
+                "horizontal_sprung_mass_kg: give the horizontal housing's mass, stiffness "
+                "and damping together, or none of them"
+            )
+        return self
+
+    @property
+    def has_horizontal_housing(self) -> bool:
+        """Whether the housing has a resonance in x (the DOF ``x_casing``)."""
+        return self.horizontal_sprung_mass_kg is not None
 
 
 def _inner_support() -> SupportConfig:

@@ -146,7 +146,8 @@ def sensor_dofs(model: CompiledModel) -> tuple[np.ndarray, np.ndarray]:
     Returns
     -------
     dofs : numpy.ndarray of int64, shape (n_sensors,)
-        Vertical: the sprung mass ``y_casing``; horizontal: the pedestal ``x_pedestal``.
+        Vertical: the sprung mass ``y_casing``; horizontal: the housing's ``x_casing`` where
+        it has a horizontal resonance, else the pedestal ``x_pedestal``.
     rows : numpy.ndarray, shape (n_sensors, 68)
         The rows of A that give each DOF's acceleration from the state, C-contiguous.
     """
@@ -154,6 +155,8 @@ def sensor_dofs(model: CompiledModel) -> tuple[np.ndarray, np.ndarray]:
     dofs = []
     for channel in model.config.channels:
         quantity = "y_casing" if channel.direction == "vertical" else "x_pedestal"
+        if channel.direction == "horizontal" and f"x_casing{channel.bearing}" in model.dofs.names:
+            quantity = "x_casing"
         dofs.append(model.dofs.bearing(channel.bearing, quantity))
     rows = np.ascontiguousarray(np.stack([model.a_matrix[n + d, :] for d in dofs]))
     return np.array(dofs, dtype=np.int64), rows

@@ -81,7 +81,8 @@ def assemble_structure(config: SimulationConfig) -> LinearStructure:
     the bearings' dampers, pedestals and sprung masses (Table 2), the mesh damper.
     """
     machine = config.layout
-    d = machine_dof_map(machine)
+    horizontal = tuple(b for b, s in enumerate(config.supports, 1) if s.has_horizontal_housing)
+    d = machine_dof_map(machine, horizontal)
     n = d.n
     mass = np.zeros(n)
     k = np.zeros((n, n))
@@ -99,6 +100,8 @@ def assemble_structure(config: SimulationConfig) -> LinearStructure:
         mass[d.bearing(b, "x_pedestal")] = support.pedestal_mass_kg
         mass[d.bearing(b, "y_pedestal")] = support.pedestal_mass_kg
         mass[d.bearing(b, "y_casing")] = support.sprung_mass_kg
+        if support.horizontal_sprung_mass_kg is not None:
+            mass[d.bearing(b, "x_casing")] = support.horizontal_sprung_mass_kg
 
     def spring(a: str, b: str | None, stiffness: float, damping: float) -> None:
         g = _between(n, d.index(a), None if b is None else d.index(b))
@@ -155,6 +158,13 @@ def assemble_structure(config: SimulationConfig) -> LinearStructure:
             support.sprung_stiffness_n_per_m,
             support.sprung_damping_n_s_per_m,
         )
+        if support.has_horizontal_housing:
+            spring(
+                f"x_casing{b}",
+                f"x_pedestal{b}",
+                float(support.horizontal_sprung_stiffness_n_per_m or 0.0),
+                float(support.horizontal_sprung_damping_n_s_per_m or 0.0),
+            )
 
     # Gear mesh direction and damping (Eqs. 30-31); its stiffness varies and is in the kernel.
     g_mesh = np.zeros(n)

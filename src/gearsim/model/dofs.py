@@ -3,7 +3,7 @@
 The order: every station's rotation (shaft by shaft, along each chain), every body's x and
 y, then per bearing b its shaft station's x and y, its pedestal's x and y and its housing's
 sprung mass y (``x_shaft<b>``, ``y_shaft<b>``, ``x_pedestal<b>``, ``y_pedestal<b>``,
-``y_casing<b>``).
+``y_casing<b>``), and ``x_casing<b>`` where the housing also has a horizontal resonance.
 
 Rotational DOF are deviations from the nominal rigid-body rotation, each measured positive
 in its own shaft's direction of rotation [rad]. Translational DOF are displacements from the
@@ -76,18 +76,26 @@ class DofMap:
         return tuple(i for i, n in enumerate(self.names) if n.startswith("y_"))
 
 
-def _build(rotational: tuple[str, ...], bodies: tuple[str, ...], n_bearings: int) -> DofMap:
+def _build(
+    rotational: tuple[str, ...],
+    bodies: tuple[str, ...],
+    n_bearings: int,
+    horizontal_housings: tuple[int, ...] = (),
+) -> DofMap:
     names = list(rotational) + list(bodies)
     for b in range(1, n_bearings + 1):
         names += [f"{q}{b}" for q in _PER_BEARING]
+        if b in horizontal_housings:
+            names.append(f"x_casing{b}")
     return DofMap(tuple(names))
 
 
-def machine_dof_map(machine: MachineConfig) -> DofMap:
-    """The DOF of ``machine``, in the order of the module's docstring."""
+def machine_dof_map(machine: MachineConfig, horizontal_housings: tuple[int, ...] = ()) -> DofMap:
+    """The DOF of ``machine``, in the order of the module's docstring; each bearing of
+    ``horizontal_housings`` (numbers 1..) adds ``x_casing<b>`` after its ``y_casing<b>``."""
     rotational = tuple(f"theta_{st.name}" for shaft in machine.shafts for st in shaft.stations)
     bodies = tuple(f"{axis}_{body.station}" for body in machine.bodies for axis in ("x", "y"))
-    return _build(rotational, bodies, len(machine.bearings))
+    return _build(rotational, bodies, len(machine.bearings), horizontal_housings)
 
 
 #: The 34 DOF of the UNSW gearbox (``gearsim.config.machine.unsw_machine``).
