@@ -276,6 +276,10 @@ REAL = [
     ("cwru/normal_0_97.mat", None, None, ("none",)),
     ("cwru/12k_Fan_End_IR007_0_278.mat", "FE", SKF6203, ("inner",)),
     ("cwru/12k_Fan_End_OR007@6_0_294.mat", "FE", SKF6203, ("outer",)),
+    # Outer race at 12:00, outside the load zone: no outer-race comb, but shaft-spaced series
+    # at 3 x BPFI +- 1...3 x shaft that the inner family is detected on and the random part
+    # does not carry (periodic content): never inner.
+    ("cwru/12k_Fan_End_OR007@12_1_305.mat", "FE", SKF6203, ("outer", "uncertain", "none")),
     ("mfpt/InnerRaceFault_vload_1.mat", None, None, ("inner",)),
     ("mfpt/OuterRaceFault_vload_1.mat", None, None, ("outer",)),
     # IR028 is graded N1 by Smith & Randall (2015): not diagnosable; uncertain or none is
