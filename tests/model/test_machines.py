@@ -202,3 +202,19 @@ def test_a_horizontal_housing_resonance_adds_its_dof_and_mode():
     assert [names[i] for i in dofs] == ["x_casing1"]
     with pytest.raises(ConfigError, match="horizontal_sprung_mass_kg: give the horizontal"):
         updated(base, {"supports.1.horizontal_sprung_mass_kg": 1.0})
+
+
+def test_a_shaft_in_a_large_clearance_rests_on_its_lowest_balls():
+    # 20 um of radial clearance (ISO 5753-1 group N tops out there for a 6205): the linear
+    # guess leaves the shaft in the gap, where no ball touches; the equilibrium must still
+    # be found, with the shaft fallen through the gap onto the balls below it: its drop
+    # below the pedestal is the clearance plus the Hertzian approach at some 40 N, a few um.
+    from gearsim.model.compile import compile_model
+
+    clearance = 20e-6
+    config = updated(preset("cwru"), {"bearings.*.clearance_m": clearance})
+    model = compile_model(config)
+    q = model.y0[: model.dofs.n]
+    for b in (1, 2):
+        drop = q[model.dofs.bearing(b, "y_shaft")] - q[model.dofs.bearing(b, "y_pedestal")]
+        assert -clearance - 10e-6 < drop < -clearance

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
@@ -68,7 +69,10 @@ def _linear_guess(model: CompiledModel) -> np.ndarray:
 def solve_static_equilibrium(
     model: CompiledModel, t: float, q_guess: np.ndarray | None = None
 ) -> np.ndarray:
-    """Displacements (34,) at which every static force balances at time ``t`` [m, rad].
+    """Displacements (n,) at which every static force balances at time ``t`` [m, rad].
+
+    From ``q_guess``, or from the linear guess; where that fails on a model with positive
+    clearances, by a continuation from the same model with the clearances closed.
 
     Raises
     ------
@@ -76,8 +80,47 @@ def solve_static_equilibrium(
         If the nonlinear solve does not converge (e.g. a clearance so large that a shaft
         has no support).
     """
+    try:
+        return _solve(model, t, _linear_guess(model) if q_guess is None else q_guess.copy())
+    except GearsimError:
+        clearance = model.bear_f[:, layout.BF_CLEARANCE]
+        if q_guess is not None or not np.any(clearance > 0.0):
+            raise
+    return _solve_by_clearance_steps(model, t)
+
+
+def _solve_by_clearance_steps(model: CompiledModel, t: float) -> np.ndarray:
+    """The equilibrium of a model with positive clearances, reached from its preloaded twin.
+
+    Within a clearance the linear guess leaves a shaft where no ball touches, so the contact
+    stiffness is zero and Newton has no direction. With the clearances closed every loaded
+    ball touches; they are then opened step by step, each solve starting from the last (a
+    continuation in the clearance), from eighths of the way down to 1/512 where a step
+    fails (a ball leaving contact on a lightly loaded shaft).
+    """
+    target = model.bear_f[:, layout.BF_CLEARANCE].copy()
+    start = np.minimum(target, 0.0)
+    q = _linear_guess(model)
+    done, step = 0.0, 1.0 / 8.0
+    while True:
+        fraction = min(done + step, 1.0)
+        bear_f = model.bear_f.copy()
+        bear_f[:, layout.BF_CLEARANCE] = start + fraction * (target - start)
+        try:
+            q = _solve(replace(model, bear_f=bear_f), t, q)
+        except GearsimError:
+            step /= 2.0
+            if step < 1.0 / 512.0:
+                raise
+            continue
+        if fraction >= 1.0:
+            return q
+        done = fraction
+
+
+def _solve(model: CompiledModel, t: float, q0: np.ndarray) -> np.ndarray:
+    """Newton from ``q0``; raises GearsimError where it does not converge."""
     n = model.structure.mass.shape[0]
-    q0 = _linear_guess(model) if q_guess is None else q_guess.copy()
     free = np.arange(1, n)  # theta_flywheel1 fixed: the rigid-body rotation
     force_scale = max(1.0, float(np.abs(model.f_const).max()))
 
