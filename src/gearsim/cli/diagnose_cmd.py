@@ -131,6 +131,15 @@ def diagnose(
             help="Show a progress bar on stderr for records diagnosed in blocks (over 1 s).",
         ),
     ] = True,
+    model: Annotated[
+        Path | None,
+        typer.Option(
+            "--model",
+            help="A model file from 'gearsim train': its class and probabilities are "
+            "reported beside the rule-based verdict (in the JSON, verdict is the model's "
+            "class and rule_verdict the rule-based one).",
+        ),
+    ] = None,
 ) -> None:
     """Run whitening, fast kurtogram and envelope analysis; name the likeliest bearing fault.
 
@@ -165,9 +174,14 @@ def diagnose(
     ball_m = None if ball_mm is None else ball_mm * 1e-3
     custom = (n_balls, ball_m, None if pitch_mm is None else pitch_mm * 1e-3)
     contact_deg = 0.0 if contact_deg is None else contact_deg
+    loaded = None
+    if model is not None:
+        from gearsim.learn.model_file import load_model
+
+        loaded = load_model(model)
     request = _Request(
         fs, channel, shaft_hz, preset, custom, contact_deg, plots, method, plan, tacho,
-        tacho_pulses_per_rev,
+        tacho_pulses_per_rev, loaded,
     )  # fmt: skip
     docs: list[Any] = []
     rows: list[dict[str, Any]] = []
@@ -236,6 +250,7 @@ class _Request:
     plan: _BlockPlan
     tacho: str | None
     tacho_pulses_per_rev: float
+    model: Any = None  # a gearsim.learn ModelFile, or None
 
 
 def _diagnose_file(file: Path, req: _Request, *, several_files: bool) -> list[dict[str, Any]]:
@@ -437,7 +452,7 @@ def _diagnose_channel(
             file, rec, x, fs, stated, trust, geom, bearing_source, plots, n_channels, plan,
             method,
         )  # fmt: skip
-        return {**out, "speed_path": path}
+        return _with_model({**out, "speed_path": path}, x, fs, req.model, where)
     if plan.block_s is not None:
         # --blocks auto on a record short enough to be diagnosed whole: --block-s is
         # checked as it would be used, and the note on stderr says it was not.
@@ -463,12 +478,38 @@ def _diagnose_channel(
     written: list[str] = []
     if plots is not None:
         written = _write_plots(_plot_folder(plots, rec, n_channels), rec, v, speed)
-    return {
+    out = {
         **_channel_fields(file, rec, speed, method, geom, bearing_source, written),
         **v.to_dict(),
         "speed_path": path,
         "record_samples": int(x.size),
         "_verdict": v,
+    }
+    return _with_model(out, x, fs, req.model, where)
+
+
+def _with_model(out: dict[str, Any], x: Any, fs: float, model: Any, where: str) -> dict[str, Any]:
+    """A channel's result with the model's class beside the rule-based verdict: ``verdict``
+    becomes the model's, ``rule_verdict`` keeps the rule's. The model reads the record at
+    the speed the verdict used (the stated one checked against the signal)."""
+    if model is None:
+        return out
+    from gearsim.learn.predict import model_verdict
+
+    try:
+        mv = model_verdict(model, x, fs, out["_verdict"].frequencies)
+    except ValueError as exc:
+        raise DataFileError(f"{where}: model: {exc}") from None
+    return {
+        **out,
+        "rule_verdict": out["verdict"],
+        "verdict": mv.verdict,
+        "probabilities": mv.probabilities,
+        "model": {
+            "spec_hash": model.spec_hash,
+            "gearsim_version": model.gearsim_version,
+            "elapsed_s": mv.elapsed_s,
+        },
     }
 
 
@@ -834,7 +875,18 @@ def _print_table(file: Path, out: dict[str, Any]) -> None:
         typer.echo(f"why: {v.reason}")
     if "_blocks" in out:
         _print_blocks(out)
+    if "rule_verdict" in out:
+        p = ", ".join(f"{k} {v:.3f}" for k, v in out["probabilities"].items())
+        typer.echo(f"rule-based verdict: {out['rule_verdict']}")
+        typer.echo(f"model verdict: {out['verdict']} (probabilities: {p})")
+        _print_written(out)
+        return
     typer.echo(f"verdict: {out['verdict']}")
+    _print_written(out)
+
+
+def _print_written(out: dict[str, Any]) -> None:
+    """The plot files a channel's result wrote."""
     for w in out["plots"]:
         typer.echo(f"wrote {w}")
 

@@ -31,6 +31,7 @@ _COMMAND_MODULES = (
     "gearsim.cli.diagnose_cmd",
     "gearsim.cli.bearings_cmd",
     "gearsim.cli.dataset_cmd",
+    "gearsim.cli.train_cmd",
     "gearsim.cli.reproduce_cmd",
     "gearsim.cli.presets_cmd",
 )
