@@ -48,7 +48,7 @@ def train(
     """
     from gearsim.atomic_files import check_output_path
     from gearsim.learn.spec import load_train_spec
-    from gearsim.learn.train import train as run_train
+    from gearsim.learn.trainer import train as run_train
 
     if workers is not None and workers < 0:
         fail(f"--workers must be 0 or more, got {workers}")

@@ -39,7 +39,7 @@ if TYPE_CHECKING:
     from gearsim.learn.model_file import ModelFile, ModelFileError, load_model, save_model
     from gearsim.learn.predict import ModelVerdict, model_verdict
     from gearsim.learn.spec import TrainSpec, load_train_spec
-    from gearsim.learn.train import TrainSummary, train
+    from gearsim.learn.trainer import TrainSummary, train
 
 _LAZY = {
     "CLASSES": "gearsim.learn.classifier",
@@ -56,8 +56,8 @@ _LAZY = {
     "model_verdict": "gearsim.learn.predict",
     "TrainSpec": "gearsim.learn.spec",
     "load_train_spec": "gearsim.learn.spec",
-    "TrainSummary": "gearsim.learn.train",
-    "train": "gearsim.learn.train",
+    "TrainSummary": "gearsim.learn.trainer",
+    "train": "gearsim.learn.trainer",
 }
 
 
