@@ -82,5 +82,21 @@ def test_short_or_non_finite_records_are_refused(freqs):
 def test_definition_round_trips_through_its_dict():
     d = FeatureDefinition(n_harmonics=4, ar_orders=(10, 20))
     assert FeatureDefinition.from_dict(d.to_dict()) == d
-    with pytest.raises(TypeError):
+    with pytest.raises(ValueError, match="n_harmonic: unknown field"):
         FeatureDefinition.from_dict({"n_harmonic": 4})
+    with pytest.raises(ValueError, match="n_harmonics: must be an integer 1 to 20"):
+        FeatureDefinition.from_dict({"n_harmonics": "5"})
+    with pytest.raises(ValueError, match="ar_orders: must be a list of integers"):
+        FeatureDefinition.from_dict({"ar_orders": "10"})
+
+
+def test_groups_can_be_left_out(freqs):
+    x = _impulse_train(freqs.bpfo_hz, 1.5, 5)
+    full = dict(zip(feature_names(), signal_features(x, FS, freqs), strict=True))
+    d = FeatureDefinition(rotation_families=False, indicators=False)
+    names = feature_names(d)
+    part = dict(zip(names, signal_features(x, FS, freqs, d), strict=True))
+    assert not any(n.startswith("log_") for n in names)
+    assert "kurtogram_shaft_h1" not in part and "kurtogram_ftf_mean3" not in part
+    assert "kurtogram_bpfi_h1_sb-" in part  # the shaft sidebands stay
+    assert all(full[n] == part[n] for n in names)

@@ -118,6 +118,7 @@ def test_a_raw_pickle_under_an_npy_name_is_refused(tmp_path):
         ("header key", "header: unexpected key 'exec'"),
         ("header format", "header: format 'other'"),
         ("feature names", "feature_names differ"),
+        ("definition type", "feature_definition: n_harmonics: must be an integer 1 to 20"),
         ("coef shape", "coef: shape"),
         ("not json", "header is not JSON"),
     ],
@@ -140,6 +141,8 @@ def test_crafted_files_are_refused_in_one_line(tmp_path, change, message):
             header["exec"] = "os.system('true')"
         elif change == "header format":
             header["format"] = "other"
+        elif change == "definition type":
+            header["feature_definition"]["n_harmonics"] = "5"
         elif change == "feature names":
             header["feature_names"] = [*header["feature_names"][:-1], "x"]
         text = json.dumps(header).encode()

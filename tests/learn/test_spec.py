@@ -39,6 +39,11 @@ def test_the_hash_follows_the_model_table(tmp_path):
         ("block_s = 0.25", "block_s = 0.01", "model.features.block_s: must be in [0.1, 10] s"),
         ("block_s = 0.25", "blocks = 0.25", "model.features.blocks: unknown field"),
         (
+            "max_duration_s = 0.5",
+            "max_duration_s = 0.5\nindicators = 1",
+            "model.features.indicators: must be true or false",
+        ),
+        (
             'count = 2\n[[classes]]\nfault = "inner"',
             'count = 0\n[[classes]]\nfault = "inner"',
             "classes",

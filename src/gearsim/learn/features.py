@@ -23,12 +23,15 @@ The chain, for one record ``x`` at ``fs`` with the bearing's frequencies at the 
 6. per family, the mean of its first three harmonics' prominences;
 7. the log of the kurtosis (plus 3) and of the crest factor of the raw record and of the AR
    residual, and of the kurtogram's largest kurtosis (plus 1).
+
+``FeatureDefinition.rotation_families`` and ``.indicators`` leave out the shaft and cage
+harmonic families (step 5; their sidebands stay) and the indicators (step 7).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -55,6 +58,9 @@ FAMILY_FUNDAMENTALS: dict[str, str] = {
 
 #: Sidebands: family -> (attribute of the modulating frequency, harmonics they flank).
 _SIDEBANDS: dict[str, str] = {"bpfi": "shaft_hz", "two_bsf": "ftf_hz"}
+
+#: The families of the machine's rotation itself (left out with ``rotation_families=False``).
+_ROTATION = ("shaft", "ftf")
 
 _BANDS = ("kurtogram", "whole")
 _SCALARS = (
@@ -88,6 +94,12 @@ class FeatureDefinition:
         Longest stretch of a record used, from its start [s].
     ar_orders : tuple of int
         Candidate orders of the AR whitening [-].
+    rotation_families : bool
+        Also read the harmonics of the shaft and of the cage themselves (not only as
+        sidebands); they carry the machine's own rotation content (unbalance, looseness,
+        misalignment) as much as a fault's modulation.
+    indicators : bool
+        Append the scalar indicators (kurtosis, crest factor, kurtogram maximum).
     """
 
     n_harmonics: int = 5
@@ -97,6 +109,14 @@ class FeatureDefinition:
     block_s: float = 1.0
     max_duration_s: float = 4.0
     ar_orders: tuple[int, ...] = field(default=(10, 20, 30, 40, 60, 80, 100))
+    rotation_families: bool = True
+    indicators: bool = True
+
+    def families(self) -> dict[str, str]:
+        """The families whose harmonics are read: name -> attribute of BearingFrequencies."""
+        if self.rotation_families:
+            return dict(FAMILY_FUNDAMENTALS)
+        return {k: v for k, v in FAMILY_FUNDAMENTALS.items() if k not in _ROTATION}
 
     def to_dict(self) -> dict[str, Any]:
         """The definition as JSON-ready values."""
@@ -106,11 +126,75 @@ class FeatureDefinition:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> FeatureDefinition:
-        """The definition from :meth:`to_dict`'s output (unknown keys are an error)."""
+        """The definition from :meth:`to_dict`'s output, checked (:meth:`check`).
+
+        Raises
+        ------
+        ValueError
+            An unknown field, or a value of the wrong type or out of its range (one line
+            naming the field).
+        """
+        allowed = {f.name for f in fields(cls)}
+        for key in data:
+            if key not in allowed:
+                raise ValueError(f"{key}: unknown field (allowed: {', '.join(sorted(allowed))})")
         values = dict(data)
-        if "ar_orders" in values:
-            values["ar_orders"] = tuple(int(v) for v in values["ar_orders"])
-        return cls(**values)
+        orders = values.get("ar_orders", cls.ar_orders)
+        if not isinstance(orders, list | tuple) or not all(
+            isinstance(o, int) and not isinstance(o, bool) for o in orders
+        ):
+            raise ValueError("ar_orders: must be a list of integers")
+        values["ar_orders"] = tuple(orders)
+        definition = cls(**values)
+        definition.check()
+        return definition
+
+    def check(self) -> None:
+        """Refuse a value of the wrong type or out of its range.
+
+        Raises
+        ------
+        ValueError
+            One line naming the field and its allowed range.
+        """
+
+        def integer(v: Any) -> bool:
+            return isinstance(v, int) and not isinstance(v, bool)
+
+        def number(v: Any) -> bool:
+            return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+
+        rules: dict[str, tuple[bool, str]] = {
+            "n_harmonics": (
+                integer(self.n_harmonics) and 1 <= self.n_harmonics <= 20,
+                "an integer 1 to 20",
+            ),
+            "n_sideband_harmonics": (
+                integer(self.n_sideband_harmonics) and 0 <= self.n_sideband_harmonics <= 10,
+                "an integer 0 to 10",
+            ),
+            "slip": (number(self.slip) and 0.0 < self.slip <= 0.1, "in (0, 0.1]"),
+            "background_orders": (
+                number(self.background_orders) and 0.1 <= self.background_orders <= 5.0,
+                "in [0.1, 5] shaft orders",
+            ),
+            "block_s": (number(self.block_s) and 0.1 <= self.block_s <= 10.0, "in [0.1, 10] s"),
+            "max_duration_s": (
+                number(self.max_duration_s)
+                and number(self.block_s)
+                and self.block_s <= self.max_duration_s <= 600.0,
+                "in [block_s, 600] s",
+            ),
+            "ar_orders": (
+                len(self.ar_orders) > 0 and all(1 <= o <= 1000 for o in self.ar_orders),
+                "a non-empty list of integers 1 to 1000",
+            ),
+            "rotation_families": (isinstance(self.rotation_families, bool), "true or false"),
+            "indicators": (isinstance(self.indicators, bool), "true or false"),
+        }
+        for name, (ok, allowed) in rules.items():
+            if not ok:
+                raise ValueError(f"{name}: must be {allowed}")
 
 
 def feature_names(definition: FeatureDefinition | None = None) -> tuple[str, ...]:
@@ -129,14 +213,16 @@ def feature_names(definition: FeatureDefinition | None = None) -> tuple[str, ...
     """
     d = definition or FeatureDefinition()
     names: list[str] = []
+    families = d.families()
     for band in _BANDS:
-        for fam in FAMILY_FUNDAMENTALS:
+        for fam in families:
             names.extend(f"{band}_{fam}_h{k}" for k in range(1, d.n_harmonics + 1))
         for fam in _SIDEBANDS:
             for k in range(1, d.n_sideband_harmonics + 1):
                 names.extend((f"{band}_{fam}_h{k}_sb-", f"{band}_{fam}_h{k}_sb+"))
-        names.extend(f"{band}_{fam}_mean3" for fam in FAMILY_FUNDAMENTALS)
-    names.extend(_SCALARS)
+        names.extend(f"{band}_{fam}_mean3" for fam in families)
+    if d.indicators:
+        names.extend(_SCALARS)
     return tuple(names)
 
 
@@ -184,7 +270,7 @@ def _band_features(
     half_bg = d.background_orders * lines.shaft_hz
     out: list[float] = []
     means: list[float] = []
-    for attr in FAMILY_FUNDAMENTALS.values():
+    for attr in d.families().values():
         f0 = float(getattr(lines, attr))
         values = [
             _prominence(freqs, power, k * f0, d.slip * k * f0, half_bg)
@@ -270,6 +356,8 @@ def signal_features(
     for band_hz in (band, None):
         freqs, power = _averaged_ses(residual, fs, band_hz, d.block_s)
         values.extend(_band_features(freqs, power, frequencies, d))
+    if not d.indicators:
+        return np.asarray(values, dtype=np.float64)
     values.extend(
         (
             _log_kurtosis(sig),

@@ -18,7 +18,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -86,29 +86,10 @@ def _definition(raw: Any) -> FeatureDefinition:
         return FeatureDefinition()
     if not isinstance(raw, Mapping):
         raise ConfigError("model.features: must be a table of FeatureDefinition fields")
-    allowed = {f.name for f in fields(FeatureDefinition)}
-    for key in raw:
-        if key not in allowed:
-            raise ConfigError(
-                f"model.features.{key}: unknown field (allowed: {', '.join(sorted(allowed))})"
-            )
-    d = FeatureDefinition.from_dict(dict(raw))
-    checks = {
-        "n_harmonics": (1 <= d.n_harmonics <= 20, "an integer 1 to 20"),
-        "n_sideband_harmonics": (0 <= d.n_sideband_harmonics <= 10, "an integer 0 to 10"),
-        "slip": (0.0 < d.slip <= 0.1, "in (0, 0.1]"),
-        "background_orders": (0.1 <= d.background_orders <= 5.0, "in [0.1, 5] shaft orders"),
-        "block_s": (0.1 <= d.block_s <= 10.0, "in [0.1, 10] s"),
-        "max_duration_s": (d.block_s <= d.max_duration_s <= 600.0, "in [block_s, 600] s"),
-        "ar_orders": (
-            len(d.ar_orders) > 0 and all(1 <= o <= 1000 for o in d.ar_orders),
-            "a non-empty list of integers 1 to 1000",
-        ),
-    }
-    for key, (ok, allowed_range) in checks.items():
-        if not ok:
-            raise ConfigError(f"model.features.{key}: must be {allowed_range}")
-    return d
+    try:
+        return FeatureDefinition.from_dict(dict(raw))
+    except ValueError as exc:
+        raise ConfigError(f"model.features.{exc}") from None
 
 
 def train_spec_from_dict(data: Mapping[str, Any]) -> TrainSpec:
