@@ -14,6 +14,7 @@ nav:
       - Extended faults: extended_faults.md
       - Diagnostics: diagnostics.md
       - Datasets: datasets.md
+      - "Sim-to-real classifier": sim_to_real.md
       - Reproduction of the paper: reproduction.md
       - Performance: performance.md
       - Architecture: architecture.md
@@ -28,6 +29,7 @@ nav:
       - Configuration: api/config.md
       - Diagnostics: api/diagnostics.md
       - Datasets: api/dataset.md
+      - Learning: api/learn.md
       - Files: api/io.md
       - Plotting: api/plotting.md
       - Reproduction: api/reproduce.md
