@@ -118,3 +118,35 @@ def test_train_cli_prints_the_summary(tmp_path, tiny_spec):
     assert "16 records (none: 4, inner: 4, outer: 4, ball: 4)" in result.stdout
     model = load_model(out)
     assert np.all(np.isfinite(model.classifier.coef))
+
+
+@pytest.mark.real_data
+def test_diagnose_a_cwru_record_with_a_model(trained, real_file):
+    folder, _, _ = trained
+    rec = real_file("cwru/12k_Drive_End_IR007_1_106.mat")
+    result = CliRunner().invoke(
+        app,
+        [
+            "diagnose", str(rec), "--channel", "DE", "--bearing-type", "skf6205",
+            "--model", str(folder / "a.model"), "--json",
+        ],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["rule_verdict"] == "inner"
+    assert doc["verdict"] == max(doc["probabilities"], key=doc["probabilities"].get)
+    assert doc["record_samples"] / doc["fs_hz"] > 10.0  # a 10 s record ...
+    assert doc["model"]["elapsed_s"] < 1.0  # ... classified in under a second
+
+
+def test_the_example_spec_trains_one_model_for_both_ends_and_rates():
+    from pathlib import Path
+
+    from gearsim.learn.spec import load_train_spec
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "cwru_sim2real.toml"
+    spec = load_train_spec(path)
+    assert spec.feature_fs_hz == (48000.0, 12000.0)
+    assert [c.fault for c in spec.dataset.classes] == ["none", "inner", "outer", "ball"]
+    presets = spec.dataset.sweep["bearings[2].preset"]
+    assert set(presets.choices) == {"skf6205", "skf6203"}
