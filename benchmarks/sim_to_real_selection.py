@@ -2,12 +2,13 @@
 signals only: train on the example spec's dataset, validate on a shifted simulated domain.
 
 The validation set is the example spec (``examples/cwru_sim2real.toml``) with another seed
-and every randomised range widened beyond the training one: housing resonance 1.6-15 kHz
-with damping 700-15,000 N s/m, slip up to 4 %, SNR down to -10 dB, shaft 15-45 Hz,
-clearance to +3 um, records of 1 and 2 s. Each candidate (feature groups x C) is fitted on
-the training features and scored by its balanced accuracy over the four classes on the
-validation features, at 48 and 12 kHz. No real record is read. Prints the grid and the
-choice (the best score; ties within 0.005 go to the fewer features, then the smaller C).
+and its randomised ranges widened beyond the training ones: housing stiffness x0.7-1.4
+(resonance about x0.84-1.18), housing damping x0.7-1.5, pedestal stiffness x0.7-1.4, shaft
+speed x0.75-1.15, slip up to 4 %, SNR down to -10 dB, records of 1 and 2 s. Each candidate
+(feature groups x C) is fitted on the training features and scored by its balanced accuracy
+over the four classes on the validation features, at 48 and 12 kHz. No real record is
+read. Prints the grid and the choice (the best score; ties within 0.005 go to the fewer
+features, then the smaller C).
 
 Run: ``python benchmarks/sim_to_real_selection.py [--train-dataset DIR] [--workdir DIR]``
 (about 5 minutes on 2 cores).
@@ -37,22 +38,29 @@ GROUPS = {
 }
 
 
+#: Range end factors of the validation set: field -> (factor on min, factor on max).
+WIDEN = {
+    "sprung_stiffness_n_per_m": (0.7, 1.4),
+    "sprung_damping_n_s_per_m": (0.7, 1.5),
+    "pedestal_stiffness_n_per_m": (0.7, 1.4),
+    "output_speed_hz": (0.75, 1.15),
+}
+
+
 def validation_document(doc: dict) -> dict:
-    """The shifted validation spec built from the training spec document."""
+    """The shifted validation spec built from the training spec document: another seed, the
+    ranges of ``WIDEN`` widened, slip to 4 %, SNR down to -10 dB, records of 1 and 2 s."""
     val = {k: v for k, v in doc.items() if k != "model"}
     val["dataset"] = {**doc["dataset"], "seed": doc["dataset"]["seed"] + 1000}
     sweep = dict(doc["sweep"])
-    sweep.update(
-        {
-            "supports[2].sprung_stiffness_n_per_m": {"min": 1.0e8, "max": 9.0e9, "log": True},
-            "supports[2].sprung_damping_n_s_per_m": {"min": 700.0, "max": 15000.0, "log": True},
-            "slip.slip_percent": {"min": 0.5, "max": 4.0},
-            "noise.snr_db": {"min": -10.0, "max": 20.0},
-            "operating.output_speed_hz": {"min": 15.0, "max": 45.0},
-            "bearings[*].clearance_m": {"min": -15e-6, "max": 3e-6},
-            "sampling.duration_s": {"choices": [1.0, 2.0]},
-        }
-    )
+    for path, value in doc["sweep"].items():
+        factors = WIDEN.get(path.split(".")[-1])
+        if factors is not None and isinstance(value, dict) and "min" in value:
+            sweep[path] = {**value, "min": value["min"] * factors[0]}
+            sweep[path]["max"] = value["max"] * factors[1]
+    sweep["slip.slip_percent"] = {"min": 0.5, "max": 4.0}
+    sweep["noise.snr_db"] = {"min": -10.0, "max": 20.0}
+    sweep["sampling.duration_s"] = {"choices": [1.0, 2.0]}
     val["sweep"] = sweep
     val["classes"] = [{**c, "count": 60} for c in doc["classes"]]
     return val

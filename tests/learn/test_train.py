@@ -148,5 +148,7 @@ def test_the_example_spec_trains_one_model_for_both_ends_and_rates():
     spec = load_train_spec(path)
     assert spec.feature_fs_hz == (48000.0, 12000.0)
     assert [c.fault for c in spec.dataset.classes] == ["none", "inner", "outer", "ball"]
-    presets = spec.dataset.sweep["bearings[2].preset"]
-    assert set(presets.choices) == {"skf6205", "skf6203"}
+    base = spec.dataset.base_config()
+    assert [b.preset for b in base.bearings[:2]] == ["skf6205", "skf6203"]  # DE, FE
+    assert set(spec.dataset.sweep["fault.bearing"].choices) == {1, 2}
+    assert set(spec.dataset.class_sweep(0)["sensor.bearing"].choices) == {1, 2}
