@@ -152,3 +152,28 @@ def test_the_example_spec_trains_one_model_for_both_ends_and_rates():
     assert [b.preset for b in base.bearings[:2]] == ["skf6205", "skf6203"]  # DE, FE
     assert set(spec.dataset.sweep["fault.bearing"].choices) == {1, 2}
     assert set(spec.dataset.class_sweep(0)["sensor.bearing"].choices) == {1, 2}
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["-j", "-1"], "error: --workers must be 0 or more, got -1"),
+        (["--out", "."], "error: --out"),
+    ],
+)
+def test_train_bad_options_one_line(tmp_path, tiny_spec, args, message):
+    out = ["--out", str(tmp_path / "m.model")] if "--out" not in args else []
+    result = CliRunner().invoke(app, ["train", str(tiny_spec), *out, *args])
+    assert result.exit_code == 2, result.output
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(message), result.output
+    assert not (tmp_path / "m.model").exists()
+
+
+def test_diagnose_missing_model_one_line(tmp_path):
+    rec = _simulated_inner(tmp_path)
+    result = CliRunner().invoke(app, ["diagnose", str(rec), "--model", str(tmp_path / "no.model")])
+    assert result.exit_code == 2
+    assert result.output.strip().splitlines() == [
+        "error: model no.model: cannot read (No such file or directory)"
+    ]
