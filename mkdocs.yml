@@ -14,6 +14,7 @@ nav:
       - Mesh stiffness: mesh_stiffness.md
       - Extended faults: extended_faults.md
       - Diagnostics: diagnostics.md
+      - Simulated against measured: compare.md
       - Datasets: datasets.md
       - "Sim-to-real classifier": sim_to_real.md
       - Reproduction of the paper: reproduction.md

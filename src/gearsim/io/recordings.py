@@ -19,7 +19,8 @@ Layouts recognised by themselves:
   on the output shaft (``operating.output_speed_hz``).
 * CWRU (Case Western Reserve University Bearing Data Center): ``XnnnDE_time`` (or
   ``Xnnn_DE_time``), ``..FE_time``, ``..BA_time``, ``XnnnRPM``. The shaft speed is RPM / 60.
-  The drive-end channel sits on an SKF 6205, the fan-end channel on an SKF 6203. The sampling
+  The drive-end channel sits on an SKF 6205, the fan-end channel on an SKF 6203; the
+  accelerations are in g. The sampling
   rate is not stored: it comes from CWRU's record number (:data:`CWRU_RECORDS`, from the
   variable name, else the last number of the file name), else from a ``12k``/``48k``/``normal``
   tag in the file name, else from the caller. The default channel is the faulty end's.
@@ -106,7 +107,7 @@ class Recording:
         The CWRU record, when the file is one of CWRU's.
     unit : str
         Unit of ``signal`` when the layout states it (``m/s^2`` for gearsim's files, ``g``
-        for MFPT's); empty when unknown.
+        for CWRU's and MFPT's); empty when unknown.
     tacho_revs_per_pulse : float
         Revolutions of the shaft carrying the bearing per pulse of ``tacho`` (gearsim: the
         tacho marks the output shaft, so the gear ratio for the input shaft's bearings) [-].
@@ -261,7 +262,19 @@ def _gearsim_from_config(
     # Revolutions of the bearing's shaft per revolution of the output shaft, whose tacho the
     # file stores: the gear ratio for the input shaft's bearings 1 and 2.
     ratio = 1.0
-    if idx in (1, 2):
+    machine = cfg.get("machine")
+    name = str(idx)
+    if isinstance(machine, dict):
+        # A machine as data: the bearing's shaft turns at |speed_ratio| of the reference.
+        sites = machine.get("bearings") or []
+        site = sites[idx - 1] if 1 <= idx <= len(sites) and isinstance(sites[idx - 1], dict) else {}
+        name = str(site.get("name", idx))
+        for shaft_table in machine.get("shafts") or []:
+            if isinstance(shaft_table, dict) and shaft_table.get("name") == site.get("shaft"):
+                speed_ratio = _scalar(shaft_table.get("speed_ratio", 1.0))
+                if speed_ratio is not None and math.isfinite(speed_ratio) and speed_ratio != 0:
+                    ratio = abs(speed_ratio)
+    elif idx in (1, 2):
         zp, zg = _scalar(gears.get("n_teeth_pinion")), _scalar(gears.get("n_teeth_gear"))
         if zp and zg and math.isfinite(zp) and math.isfinite(zg) and zp > 0 and zg > 0:
             ratio = zg / zp
@@ -277,7 +290,7 @@ def _gearsim_from_config(
         b = bearings[idx - 1]
         try:
             geom = BearingGeometry(
-                f"{idx} (gearsim)",
+                f"{name} ({b['preset']})" if b.get("preset") else f"{name} (gearsim)",
                 int(b["n_balls_per_row"]),
                 float(b["ball_diameter_m"]),
                 float(b["pitch_diameter_m"]),
@@ -449,6 +462,7 @@ def _cwru(c: Container, path: Path, channel: str | None) -> list[Recording]:
                 shaft_source=f"{rpm_key} in the file" if shaft else "",
                 bearing_source=f"CWRU {'drive' if pos == 'DE' else 'fan'} end" if key else "",
                 record=record,
+                unit="g",
             )
         )
     return out
