@@ -16,6 +16,7 @@ nav:
       - Diagnostics: diagnostics.md
       - Simulated against measured: compare.md
       - Datasets: datasets.md
+      - "Sim-to-real classifier": sim_to_real.md
       - Reproduction of the paper: reproduction.md
       - Performance: performance.md
       - Architecture: architecture.md
@@ -30,6 +31,7 @@ nav:
       - Configuration: api/config.md
       - Diagnostics: api/diagnostics.md
       - Datasets: api/dataset.md
+      - Learning: api/learn.md
       - Files: api/io.md
       - Plotting: api/plotting.md
       - Reproduction: api/reproduce.md

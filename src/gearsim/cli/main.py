@@ -32,6 +32,7 @@ _COMMAND_MODULES = (
     "gearsim.cli.compare_cmd",
     "gearsim.cli.bearings_cmd",
     "gearsim.cli.dataset_cmd",
+    "gearsim.cli.train_cmd",
     "gearsim.cli.reproduce_cmd",
     "gearsim.cli.presets_cmd",
 )
