@@ -72,7 +72,8 @@ def solve_static_equilibrium(
     """Displacements (n,) at which every static force balances at time ``t`` [m, rad].
 
     From ``q_guess``, or from the linear guess; where that fails on a model with positive
-    clearances, by a continuation from the same model with the clearances closed.
+    clearances (a spall that lifts the last loaded ball of a lightly loaded shaft), by a
+    continuation from the same model with the clearances closed.
 
     Raises
     ------
@@ -84,7 +85,7 @@ def solve_static_equilibrium(
         return _solve(model, t, _linear_guess(model) if q_guess is None else q_guess.copy())
     except GearsimError:
         clearance = model.bear_f[:, layout.BF_CLEARANCE]
-        if q_guess is not None or not np.any(clearance > 0.0):
+        if not np.any(clearance > 0.0):
             raise
     return _solve_by_clearance_steps(model, t)
 
