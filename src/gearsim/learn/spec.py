@@ -24,11 +24,12 @@ from typing import Any
 
 from gearsim.config import ConfigError
 from gearsim.dataset.spec import DatasetSpec, spec_from_dict, spec_hash
+from gearsim.learn.background import BackgroundSpec, background_from_dict
 from gearsim.learn.features import FeatureDefinition
 
 __all__ = ["TrainSpec", "load_train_spec", "train_spec_from_dict"]
 
-_MODEL_KEYS = {"feature_fs_hz", "regularisation_c", "features"}
+_MODEL_KEYS = {"feature_fs_hz", "regularisation_c", "features", "background"}
 _MAX_DECIMATION = 16
 _C_RANGE = (1e-4, 1e4)
 
@@ -47,12 +48,16 @@ class TrainSpec:
         Inverse L2 regularisation strength [-].
     definition : FeatureDefinition
         The feature chain.
+    background : BackgroundSpec or None
+        A measured healthy recording put under every simulated record
+        (``gearsim.learn.background``); None: the simulated records alone.
     """
 
     dataset: DatasetSpec
     feature_fs_hz: tuple[float, ...]
     regularisation_c: float
     definition: FeatureDefinition
+    background: BackgroundSpec | None = None
 
     @property
     def dataset_fs_hz(self) -> float:
@@ -71,6 +76,8 @@ class TrainSpec:
             "regularisation_c": self.regularisation_c,
             "features": self.definition.to_dict(),
         }
+        if self.background is not None:
+            data["background"] = self.background.to_dict()
         text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -92,13 +99,15 @@ def _definition(raw: Any) -> FeatureDefinition:
         raise ConfigError(f"model.features.{exc}") from None
 
 
-def train_spec_from_dict(data: Mapping[str, Any]) -> TrainSpec:
+def train_spec_from_dict(data: Mapping[str, Any], base_dir: str | Path = ".") -> TrainSpec:
     """Validate a training spec document.
 
     Parameters
     ----------
     data : mapping
         The TOML document: a dataset spec and a ``[model]`` table.
+    base_dir : str or Path
+        Where a relative ``model.background.file`` is (the spec file's folder).
 
     Returns
     -------
@@ -145,6 +154,11 @@ def train_spec_from_dict(data: Mapping[str, Any]) -> TrainSpec:
         feature_fs_hz=tuple(rates),
         regularisation_c=c,
         definition=_definition(model.get("features")),
+        background=(
+            None
+            if model.get("background") is None
+            else background_from_dict(model["background"], Path(base_dir))
+        ),
     )
 
 
@@ -166,4 +180,4 @@ def load_train_spec(path: str | Path) -> TrainSpec:
     """
     from gearsim.config import read_toml
 
-    return train_spec_from_dict(read_toml(path, what="spec"))
+    return train_spec_from_dict(read_toml(path, what="spec"), base_dir=Path(path).parent)

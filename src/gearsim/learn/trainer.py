@@ -12,10 +12,12 @@ import time
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from gearsim._version import __version__
+from gearsim.learn.background import load_background, mix_background
 from gearsim.learn.classifier import CLASSES, fit_classifier
 from gearsim.learn.features import feature_names
 from gearsim.learn.model_file import ModelFile, save_model
@@ -23,6 +25,9 @@ from gearsim.learn.spec import TrainSpec, load_train_spec
 from gearsim.learn.training_set import FeatureTask, case_frequencies, compute_features
 
 __all__ = ["TrainSummary", "default_dataset_folder", "fit_model", "train"]
+
+# Stream of the background draws in a case's generator (apart from the dataset's streams).
+_BACKGROUND_STREAM = 0xB6
 
 
 @dataclass(frozen=True)
@@ -102,9 +107,24 @@ def fit_model(
     labels = data.labels
     ok = labels[labels["status"] == "ok"]
     decimations = tuple(spec.decimation(fs) for fs in spec.feature_fs_hz)
+    background = (
+        None if spec.background is None else load_background(spec.background, float(data.fs_hz))
+    )
+    seed = int(spec.dataset.dataset.seed)
+
+    def record(case: int, row: Any) -> np.ndarray:
+        x = np.asarray(data.signal(case), dtype=np.float64)
+        if spec.background is None or background is None:
+            return x
+        # The same case gets the same segment and level on every run (seeded by case).
+        rng = np.random.default_rng([seed, case, _BACKGROUND_STREAM])
+        return mix_background(
+            x, background[int(row["sensor_bearing"])], spec.background.ratio_db, rng
+        )
+
     tasks = [
         FeatureTask(
-            signal=np.asarray(data.signal(int(case)), dtype=np.float64),
+            signal=record(int(case), row),
             fs_hz=float(data.fs_hz),
             frequencies=case_frequencies(row),
             decimations=decimations,
@@ -134,6 +154,7 @@ def fit_model(
             "dataset_seed": int(spec.dataset.dataset.seed),
             "regularisation_c": spec.regularisation_c,
             "failed_cases": int((labels["status"] != "ok").sum()),
+            "background": None if spec.background is None else spec.background.to_dict(),
         },
     )
     return model, accuracy, {"features_s": t1 - t0, "fit_s": t2 - t1}
