@@ -46,6 +46,7 @@ BOUNDS: dict[tuple[str, str], dict[str, float]] = {
     ("FaultConfig", "ball_index"): {"ge": 1, "le": 64},
     ("FaultConfig", "spin_phase_deg"): {"ge": -360, "le": 360},
     ("FaultConfig", "ramp_fraction"): {"gt": 0, "le": 1},
+    ("FaultConfig", "ball_track_probability"): {"gt": 0, "le": 1},
     ("GearConfig", "n_teeth_pinion"): {"ge": 12, "le": 200},
     ("GearConfig", "n_teeth_gear"): {"ge": 12, "le": 200},
     ("GearConfig", "module_m"): {"gt": 0, "le": 0.05},

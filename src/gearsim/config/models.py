@@ -388,6 +388,13 @@ class FaultConfig(Frozen):
     ramp_fraction : float
         r in (0, 1] of the 'ramp' profile: the depth reaches C_d,max at r x from each edge
         (x the half-width); 1 gives a V reaching the maximum at the centre [-].
+    ball_track_probability : float
+        Ball spall: the share of its passes that cross a race's contact track [-]. 1 is the
+        paper's model, a ball spinning about a fixed axis, whose spall strikes the outer and
+        the inner race once per spin revolution. Below 1 the spin axis wanders, as it does in
+        real bearings, so the spall meets each race on a random share of its passes only (a
+        reason rolling-element faults are the hardest to detect: Randall & Antoni 2011;
+        one uniform draw per pass from the seed's own stream); ignored for a race spall.
     """
 
     kind: FaultKind = "none"
@@ -401,6 +408,7 @@ class FaultConfig(Frozen):
     spin_phase_deg: Annotated[float, Field(ge=-360, le=360, allow_inf_nan=False)] = 90.0
     profile: Literal["ramp", "path", "step"] = "ramp"
     ramp_fraction: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 1.0
+    ball_track_probability: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 1.0
 
     @property
     def profile_parameter(self) -> float:

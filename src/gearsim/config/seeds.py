@@ -25,6 +25,8 @@ class SeedStream(IntEnum):
     """Measurement noise."""
     ROUGHNESS = 3
     """The profile of a rough race."""
+    BALL_TRACK = 4
+    """Which passes of a ball spall on a wandering spin axis meet the races."""
 
 
 def stream_rng(seed: int, stream: SeedStream) -> np.random.Generator:

@@ -161,7 +161,7 @@ def _compile(config: SimulationConfig) -> CompiledModel:
         dy = q_healthy[bear_i[b, kn.BI_YS]] - q_healthy[bear_i[b, kn.BI_YP]]
         load_zone[b] = math.atan2(dy, dx)
     bear_f = arrays.bear_f.copy()
-    fault_i, fault_f = _pack_fault(config, load_zone, bear_f)
+    fault_i, fault_f = _pack_fault(config, load_zone, bear_f, arrays.ang_tab)
     rough_i, rough_f, rough_profile = _pack_roughness(
         config, load_zone, stream_rng(config.seed, SeedStream.ROUGHNESS)
     )
@@ -234,7 +234,7 @@ def assemble_arrays(config: SimulationConfig) -> CompiledModel:
         slip=slip,
         fault_i=np.zeros(4, dtype=np.int64),
         load_zone_rad=np.zeros(len(config.bearings)),
-        fault_f=np.zeros(kn.FF_SIZE),
+        fault_f=_healthy_fault_f(),
         rough_i=np.zeros(2, dtype=np.int64),
         rough_f=np.zeros(2),
         rough_profile=np.zeros(2),
@@ -485,13 +485,17 @@ def _pack_roughness(
 
 
 def _pack_fault(
-    config: SimulationConfig, load_zone_rad: np.ndarray, bear_f: np.ndarray
+    config: SimulationConfig,
+    load_zone_rad: np.ndarray,
+    bear_f: np.ndarray,
+    ang_tab: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """fault_i and fault_f of a localised fault, placed from the load zones; a ball fault
     also sets the cage phase in ``bear_f`` (modified in place) so that the faulty ball
-    starts at its position."""
+    starts at its position, and, on a wandering spin axis, draws its passes over the run's
+    reference-shaft angles ``ang_tab[:, 0]``."""
     fault = config.fault
-    fault_i, ff = np.zeros(4, dtype=np.int64), np.zeros(kn.FF_SIZE)
+    fault_i, ff = np.zeros(4, dtype=np.int64), _healthy_fault_f()
     if fault.kind == "none":
         return fault_i, ff
     b = fault.bearing - 1
@@ -524,7 +528,30 @@ def _pack_fault(
         # Put the faulty ball at ``position`` at t = 0.
         n_balls = bearing.n_balls_per_row
         bear_f[b, kn.BF_CAGE_PHASE] = position - 2.0 * math.pi * (fault.ball_index - 1) / n_balls
+        if fault.ball_track_probability < 1.0:
+            ff = _pack_ball_track(ff, fault.ball_track_probability, ang_tab, config.seed)
     return fault_i, ff
+
+
+def _healthy_fault_f() -> np.ndarray:
+    """fault_f without a fault: zeros, and a spin axis that keeps its track."""
+    ff = np.zeros(kn.FF_SIZE)
+    ff[kn.FF_TRACK_PROBABILITY] = 1.0
+    return ff
+
+
+def _pack_ball_track(
+    ff: np.ndarray, probability: float, ang_tab: np.ndarray, seed: int
+) -> np.ndarray:
+    """``ff`` with a wandering spin axis: the probability and one uniform draw per half
+    revolution of the ball's spin over the run (its own random stream)."""
+    spin = ff[kn.FF_SPIN0] + ff[kn.FF_SPIN_RATIO] * ang_tab[[0, -1], 0]
+    first = math.floor(min(spin) / math.pi) - 2
+    n_passes = math.ceil(max(spin) / math.pi) + 2 - first
+    draws = stream_rng(seed, SeedStream.BALL_TRACK).uniform(size=n_passes)
+    ff[kn.FF_TRACK_PROBABILITY] = probability
+    ff[kn.FF_TRACK_PASS0] = first
+    return np.concatenate([ff, draws])
 
 
 def state_matrix(model: CompiledModel) -> np.ndarray:

@@ -75,8 +75,11 @@ from gearsim.model.layout import (
     FF_R_INNER,
     FF_R_OUTER,
     FF_SHAFT_RATIO,
+    FF_SIZE,
     FF_SPIN0,
     FF_SPIN_RATIO,
+    FF_TRACK_PASS0,
+    FF_TRACK_PROBABILITY,
     FI_BALL,
     FI_BEARING,
     FI_KIND,
@@ -217,6 +220,7 @@ def ball_fault_depth(
     angle0 = fault_f[FF_ANGLE0]
     shaft_ratio = fault_f[FF_SHAFT_RATIO]
     spin = fault_f[FF_SPIN0] + fault_f[FF_SPIN_RATIO] * theta_out
+    track = fault_f[FF_TRACK_PROBABILITY]
     depth = 0.0
     if kind == FAULT_OUTER:
         rel = _wrap(ball_angle - angle0)
@@ -231,8 +235,25 @@ def ball_fault_depth(
         inner = _spall_loss(
             _wrap(spin - math.pi) * r_ball, half, r_ball, r_inner, 1.0, cap, profile, parameter
         )
+        if track < 1.0:
+            # The spin axis wanders: the spall crosses a race's contact track on a random
+            # share of its passes (outer at spin = 2 pi m, inner at 2 pi m + pi).
+            outer *= _on_track(2.0 * math.floor(spin / TWO_PI + 0.5), fault_f)
+            inner *= _on_track(2.0 * math.floor((spin - math.pi) / TWO_PI + 0.5) + 1.0, fault_f)
         depth = outer + inner
     return depth
+
+
+@njit(cache=True, inline="always")
+def _on_track(half_turn: float, fault_f: np.ndarray) -> float:
+    """1 where a ball spall's pass ``half_turn`` (its half-revolution index) meets the
+    race's contact track, else 0: its uniform draw against the track probability."""
+    idx = FF_SIZE + int(half_turn - fault_f[FF_TRACK_PASS0])
+    if idx < FF_SIZE:
+        idx = FF_SIZE
+    if idx >= fault_f.shape[0]:
+        idx = fault_f.shape[0] - 1
+    return 1.0 if fault_f[idx] < fault_f[FF_TRACK_PROBABILITY] else 0.0
 
 
 @njit(cache=True, inline="always")

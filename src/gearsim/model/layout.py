@@ -16,7 +16,8 @@ prefix        array                       content
                                           profile (``gearsim.physics.spall.PROFILE_*``)
 ``FF_*``      ``fault_f`` float           half width [m], ball and race radii [m], depth cap
                                           [m], angle at t = 0 [rad], shaft and spin ratios,
-                                          ramp fraction
+                                          ramp fraction, a ball spall's track probability
+                                          and its per-pass draws after ``FF_SIZE``
 ``RI_*``      ``rough_i`` int             rough race (``ROUGH_*``) and bearing
 ``RF_*``      ``rough_f`` float           profile origin [rad], shaft ratio
 ``MI_*``      ``mesh_i`` int              DOF indices of the gear pair
@@ -53,7 +54,10 @@ BF_SIZE = 11
 FI_KIND, FI_BEARING, FI_BALL, FI_PROFILE = 0, 1, 2, 3
 FF_HALF_WIDTH, FF_BALL_RADIUS, FF_R_OUTER, FF_R_INNER, FF_DEPTH_CAP = 0, 1, 2, 3, 4
 FF_ANGLE0, FF_SHAFT_RATIO, FF_SPIN_RATIO, FF_SPIN0, FF_PROFILE_PARAMETER = 5, 6, 7, 8, 9
-FF_SIZE = 10
+FF_TRACK_PROBABILITY, FF_TRACK_PASS0 = 10, 11
+FF_SIZE = 12
+# A ball spall on a wandering spin axis: fault_f[FF_SIZE + h - FF_TRACK_PASS0] is the uniform
+# draw of the spall's half-revolution h (a race contact when below FF_TRACK_PROBABILITY).
 # Rough race.
 RI_RACE, RI_BEARING = 0, 1
 RF_ORIGIN, RF_SHAFT_RATIO = 0, 1
