@@ -385,9 +385,9 @@ MUTATIONS: tuple[Mutation, ...] = (
         30,
         "kernel: every bearing on the output shaft (20:40 gears)",
         Edit(
-            "src/gearsim/model/compile.py",
-            "        return gears.n_teeth_gear / gears.n_teeth_pinion\n",
-            "        return 1.0\n",
+            "src/gearsim/config/models.py",
+            "                return gears.n_teeth_gear / gears.n_teeth_pinion\n",
+            "                return 1.0\n",
         ),
         "tests/integrate/test_fault_branches.py",
     ),
@@ -469,6 +469,38 @@ MUTATIONS: tuple[Mutation, ...] = (
             "    revs = np.arange(p.size) * 1.0\n",
         ),
         "tests/diagnostics/test_varying_speed.py",
+    ),
+    _m(
+        39,
+        "a machine's body carried by one bearing only (the beam's second station dropped)",
+        Edit(
+            "src/gearsim/model/assembly.py",
+            "                for b in body.bearings:\n"
+            '                    g[d.index(f"{axis}_shaft{b}")] = -0.5\n',
+            "                for b in body.bearings[:1]:\n"
+            '                    g[d.index(f"{axis}_shaft{b}")] = -0.5\n',
+        ),
+        "tests/regression/test_golden.py tests/model/test_machines.py",
+    ),
+    _m(
+        40,
+        "a ball spall on a wandering axis meets the races on every pass",
+        Edit(
+            "src/gearsim/model/forces.py",
+            "    return 1.0 if fault_f[idx] < fault_f[FF_TRACK_PROBABILITY] else 0.0\n",
+            "    return 1.0\n",
+        ),
+        "tests/model/test_ball_track.py",
+    ),
+    _m(
+        41,
+        "no continuation from closed clearances when Newton fails in a clearance",
+        Edit(
+            "src/gearsim/model/equilibrium.py",
+            "        if not np.any(clearance > 0.0):\n            raise\n",
+            "        raise\n",
+        ),
+        "tests/model/test_machines.py",
     ),
 )
 
