@@ -92,11 +92,17 @@ def test_support_from_modes_inverts_the_two_mass_formulae():
 
 
 def test_preset_ranges_hold_the_preset_values_and_are_paths_a_sweep_takes():
+    from gearsim.dataset.plan import _read
+    from gearsim.dataset.spec import resolve_path
+
     for name, ranges in PRESET_RANGES.items():
         config = preset(name)
         for path, (low, high) in ranges.items():
             assert low < high, path
-            changed = updated(config, {path.replace("[*]", ".*"): 0.5 * (low + high)})
+            resolve_path(path)  # a path a dataset sweep takes
+            if name == "cwru":  # every cwru value sits inside its range
+                assert low <= _read(config, path) <= high, path
+            changed = updated(config, {path.replace("[*]", ".*"): low + 0.3 * (high - low)})
             assert changed != config, path
 
 
@@ -218,3 +224,28 @@ def test_a_shaft_in_a_large_clearance_rests_on_its_lowest_balls():
     for b in (1, 2):
         drop = q[model.dofs.bearing(b, "y_shaft")] - q[model.dofs.bearing(b, "y_pedestal")]
         assert -clearance - 10e-6 < drop < -clearance
+
+
+def test_a_machine_entry_is_changed_and_swept_by_its_number():
+    # machine.bodies.1.mass_kg names the first body's mass, in --set/updated and in a
+    # dataset sweep alike; a number beyond the list, or none, is refused in one line.
+    from gearsim.dataset.plan import plan_cases
+    from gearsim.dataset.spec import resolve_path, spec_from_dict
+
+    config = updated(preset("cwru"), {"machine.bodies.1.mass_kg": 4.5})
+    assert config.machine.bodies[0].mass_kg == 4.5
+    assert config.machine.bodies[0].shaft_stiffness_n_per_m == 2.6e7  # the rest kept
+    with pytest.raises(ConfigError, match=r"machine\.bodies: keys must be entry numbers 1\.\.1"):
+        updated(preset("cwru"), {"machine.bodies.2.mass_kg": 4.5})
+    with pytest.raises(ValueError, match="bodies is a list of tables; name one by its number"):
+        resolve_path("machine.bodies.mass_kg")
+    spec = spec_from_dict(
+        {
+            "dataset": {"seed": 3, "preset": "cwru", "n_samples": 4096},
+            "sweep": {"machine.bodies[1].unbalance_kg_m": {"min": 0.0, "max": 2e-4}},
+            "classes": [{"fault": "outer", "count": 4}],
+        }
+    )
+    drawn = [c.config.machine.bodies[0].unbalance_kg_m for c in plan_cases(spec)]
+    assert len(set(drawn)) == 4 and all(0.0 <= u <= 2e-4 for u in drawn)
+    assert [c.params["machine.bodies[1].unbalance_kg_m"] for c in plan_cases(spec)] == drawn

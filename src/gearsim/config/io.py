@@ -333,11 +333,25 @@ def file_sha256(path: str | Path, limit_bytes: int = 64 * 2**20) -> str:
         return hashlib.sha256(fh.read(limit_bytes + 1)).hexdigest()
 
 
-def _deep_merge(base: dict[str, Any], extra: dict[str, Any]) -> dict[str, Any]:
+def _deep_merge(base: dict[str, Any], extra: dict[str, Any], where: str = "") -> dict[str, Any]:
     out = dict(base)
     for key, value in extra.items():
+        path = f"{where}{key}"
         if isinstance(value, Mapping) and isinstance(out.get(key), dict):
-            out[key] = _deep_merge(out[key], dict(value))
+            out[key] = _deep_merge(out[key], dict(value), path + ".")
+        elif isinstance(value, Mapping) and isinstance(out.get(key), list) and value:
+            # A list of tables changed entry by entry: {"bodies": {"1": {"mass_kg": 5.0}}}.
+            items = list(out[key])
+            for number, sub in value.items():
+                if not str(number).isdigit() or not 1 <= int(number) <= len(items):
+                    raise ConfigError(
+                        f"{path}: keys must be entry numbers 1..{len(items)}, got {number!r}"
+                    )
+                entry = items[int(number) - 1]
+                if not isinstance(sub, Mapping) or not isinstance(entry, dict):
+                    raise ConfigError(f"{path}.{number}: must be a table")
+                items[int(number) - 1] = _deep_merge(entry, dict(sub), f"{path}.{number}.")
+            out[key] = items
         else:
             out[key] = value
     return out

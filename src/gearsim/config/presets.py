@@ -15,6 +15,7 @@ References
    100-131, Sec. 2.
 .. [4] E. Bechhoefer, MFPT Society condition-based maintenance fault database, README.
 .. [5] ISO 5753-1:2009, radial internal clearance of deep-groove ball bearings, group N.
+.. [6] ISO 21940-11:2016, balance quality requirements of rigid rotors (grade G6.3).
 """
 
 from __future__ import annotations
@@ -287,7 +288,8 @@ def _housing_k(housing_hz: float) -> float:
 
 
 #: The range of each value of a preset that no source fixes, for a dataset's ``[sweep]``:
-#: path -> (low, high), with the reason in docs/rigs.md.
+#: path -> (low, high), with the reason in docs/rigs.md. A path into the machine names the
+#: entry of a list by its number (``machine.bodies.1.mass_kg``).
 PRESET_RANGES: dict[str, dict[str, tuple[float, float]]] = {
     "cwru": {
         # Housing mode 4100-4220 Hz: the segments' scatter and one PSD bin either side.
@@ -304,6 +306,11 @@ PRESET_RANGES: dict[str, dict[str, tuple[float, float]]] = {
         ),
         "bearings[*].clearance_m": (0.0, 20e-6),
         "bearings[*].damping_n_s_per_m": (877.6, 1376.8),
+        # The rotor: mass and shaft stiffness estimated (see _cwru); its unbalance up to the
+        # G6.3 limit of ISO 21940-11, e omega <= 6.3 mm/s, for 6 kg at 1797 rpm.
+        "machine.bodies.1.mass_kg": (4.0, 8.0),
+        "machine.bodies.1.shaft_stiffness_n_per_m": (1e7, 5e7),
+        "machine.bodies.1.unbalance_kg_m": (0.0, 6.0 * 6.3e-3 / (2.0 * math.pi * 1797.0 / 60.0)),
         "operating.output_speed_hz": (1730.0 / 60.0, 1797.0 / 60.0),
         "operating.load_torque_nm": (0.0, 3.0 * _HP_W / (2.0 * math.pi * 1730.0 / 60.0)),
     },

@@ -124,10 +124,15 @@ def _set(data: dict[str, Any], path: str, value: Any) -> None:
                 target = target.setdefault(part, {})
             target[rest[-1]] = value
         return
-    target = data
+    node: Any = data
     for part in ref.field.split(".")[:-1]:
-        target = target.setdefault(part, {})
-    target[ref.field.split(".")[-1]] = value
+        if part.isdigit():  # a numbered entry of a list of tables (machine.bodies.1)
+            if int(part) > len(node):
+                raise ConfigError(f"{path}: the list has {len(node)} entries, got {part}")
+            node = node[int(part) - 1]
+        else:
+            node = node.setdefault(part, {})
+    node[ref.field.split(".")[-1]] = value
     if ref.field == "sampling.duration_s":
         data["sampling"]["n_samples"] = None
 
@@ -222,7 +227,7 @@ def _read(config: SimulationConfig, path: str) -> Scalar:
     else:
         parts = ref.field.split(".")
     for part in parts:
-        obj = getattr(obj, part)
+        obj = obj[int(part) - 1] if part.isdigit() else getattr(obj, part)
     return obj
 
 

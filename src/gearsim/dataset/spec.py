@@ -215,7 +215,9 @@ def resolve_path(path: str) -> _FieldRef:
     parts = ref.field.split(".")
     bearings = ref.numbers
     clean: list[str] = []
-    for depth, name in enumerate(parts):
+    depth = 0
+    while depth < len(parts):
+        name = parts[depth]
         fields = model.model_fields
         if name not in fields:
             where = ".".join(clean) or "the configuration"
@@ -223,9 +225,21 @@ def resolve_path(path: str) -> _FieldRef:
         clean.append(name)
         annotation = fields[name].annotation
         if depth == 0 and ref.group is not None:
-            annotation = annotation.__args__[0]  # type: ignore[union-attr]
-        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-            model = annotation
+            annotation = _table_list_item(annotation)
+        sub = _sub_model(annotation)
+        item = _table_list_item(annotation) if sub is None else None
+        if sub is not None:
+            model = sub
+            depth += 1
+            continue
+        if item is not None and ref.group is None:
+            # A numbered entry of a list of tables: ``machine.bodies.1.mass_kg``.
+            index = parts[depth + 1] if depth + 1 < len(parts) else ""
+            if not index.isdigit() or int(index) < 1:
+                raise ValueError(f"{path}: {name} is a list of tables; name one by its number")
+            clean.append(index)
+            model = item
+            depth += 2
             continue
         if depth != len(parts) - 1:
             raise ValueError(f"{path}: {name} is a value, not a table")
@@ -234,6 +248,42 @@ def resolve_path(path: str) -> _FieldRef:
             raise ValueError(f"{path}: is not a scalar field")
         return _FieldRef(kind=kind, bearings=bearings, field=".".join(clean))
     raise ValueError(f"{path}: is a table; name one of its fields")
+
+
+def _sub_model(annotation: Any) -> type[BaseModel] | None:
+    """The model class of a sub-table field (optional or not), else None."""
+    import types
+    import typing
+
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    if typing.get_origin(annotation) in (typing.Union, types.UnionType):
+        models = [
+            a
+            for a in typing.get_args(annotation)
+            if isinstance(a, type) and issubclass(a, BaseModel)
+        ]
+        return models[0] if len(models) == 1 else None
+    return None
+
+
+def _table_list_item(annotation: Any) -> type[BaseModel] | None:
+    """The item model of a list-of-tables field (``tuple[Model, ...]``, possibly annotated
+    or optional), else None."""
+    import typing
+
+    if typing.get_origin(annotation) is typing.Annotated:
+        return _table_list_item(typing.get_args(annotation)[0])
+    if typing.get_origin(annotation) is tuple:
+        args = [a for a in typing.get_args(annotation) if a is not Ellipsis]
+        if args and all(isinstance(a, type) and issubclass(a, BaseModel) for a in args):
+            return args[0]
+    for arg in typing.get_args(annotation):
+        if arg is not type(None) and typing.get_origin(arg) is not None:
+            found = _table_list_item(arg)
+            if found is not None:
+                return found
+    return None
 
 
 def _flatten_sweep(raw: Any, prefix: str = "") -> dict[str, Any]:
