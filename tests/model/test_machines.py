@@ -22,12 +22,26 @@ from gearsim.model.dofs import DOF_MAP, machine_dof_map
 from gearsim.model.modal import modal_analysis
 from gearsim.physics.bearing_kinematics import bearing_frequencies
 
+# The UNSW gearbox's 34 DOF in state order (docs/model.md, "Degrees of freedom"): the two
+# torsional chains, the gear bodies, then five per bearing.
+PAPER_DOF = (
+    "theta_flywheel1", "theta_shaft1", "theta_pinion", "theta_shaft2", "theta_encoder1",
+    "theta_flywheel2", "theta_shaft4", "theta_gear", "theta_shaft3", "theta_encoder2",
+    "x_pinion", "y_pinion", "x_gear", "y_gear",
+    *(
+        f"{q}{b}"
+        for b in (1, 2, 3, 4)
+        for q in ("x_shaft", "y_shaft", "x_pedestal", "y_pedestal", "y_casing")
+    ),
+)  # fmt: skip
+
 
 def test_the_unsw_machine_has_the_papers_34_dof_in_their_order():
     # The golden hashes (tests/regression) hold the signals; this holds the map they need.
     machine = unsw_machine(SimulationConfig().rig, SimulationConfig().gears)
-    assert machine_dof_map(machine).names == DOF_MAP.names
-    assert assemble_structure(SimulationConfig()).dofs.names == DOF_MAP.names
+    assert machine_dof_map(machine).names == PAPER_DOF
+    assert DOF_MAP.names == PAPER_DOF
+    assert assemble_structure(SimulationConfig()).dofs.names == PAPER_DOF
 
 
 @pytest.mark.parametrize("name", ["cwru", "mfpt", "single-bearing"])

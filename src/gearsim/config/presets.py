@@ -113,6 +113,23 @@ CWRU_PEDESTAL_HZ = {"DE": 656.0, "FE": 844.0}
 CWRU_PEDESTAL_DAMPING_RATIO = {"DE": 0.20, "FE": 0.077}
 
 
+def _cwru_support(end: str, **modes: float) -> SupportConfig:
+    """The support of the CWRU bearing at ``end`` from its identified modes; ``modes``
+    (``pedestal_hz``, ``housing_hz`` and their ``*_damping_ratio``) replace some of them."""
+    identified = {
+        "pedestal_hz": CWRU_PEDESTAL_HZ[end],
+        "pedestal_damping_ratio": CWRU_PEDESTAL_DAMPING_RATIO[end],
+        "housing_hz": CWRU_HOUSING_HZ[end],
+        "housing_damping_ratio": CWRU_HOUSING_DAMPING_RATIO[end],
+    }
+    # Masses estimated: shaft 0.5 kg at each bearing, end shield and its share of the motor
+    # frame 10 kg, and the paper's 1 kg sprung mass for the housing mode.
+    return support_from_modes(
+        shaft_station_mass_kg=0.5, pedestal_mass_kg=10.0, sprung_mass_kg=1.0,
+        **{**identified, **modes},
+    )  # fmt: skip
+
+
 def _cwru() -> SimulationConfig:
     rpm_1hp = 1772.0  # [2]: 1797/1772/1750/1730 rpm at 0/1/2/3 hp
     speed_hz = rpm_1hp / 60.0
@@ -158,24 +175,11 @@ def _cwru() -> SimulationConfig:
         # c_S of the Koyo 1205, the same 25 mm bore (Table 2: 877.6-1376.8 N s/m), midway.
         return BearingConfig(preset=catalogue, clearance_m=5e-6, damping_n_s_per_m=1127.0)
 
-    def support(end: str) -> SupportConfig:
-        # Masses estimated: shaft 0.5 kg at each bearing, end shield and its share of the
-        # motor frame 10 kg, and the paper's 1 kg sprung mass for the housing mode.
-        return support_from_modes(
-            shaft_station_mass_kg=0.5,
-            pedestal_mass_kg=10.0,
-            pedestal_hz=CWRU_PEDESTAL_HZ[end],
-            pedestal_damping_ratio=CWRU_PEDESTAL_DAMPING_RATIO[end],
-            sprung_mass_kg=1.0,
-            housing_hz=CWRU_HOUSING_HZ[end],
-            housing_damping_ratio=CWRU_HOUSING_DAMPING_RATIO[end],
-        )
-
     return SimulationConfig.model_validate(
         {
             "machine": machine,
             "bearings": (bearing("skf6205"), bearing("skf6203")),
-            "supports": (support("DE"), support("FE")),
+            "supports": (_cwru_support("DE"), _cwru_support("FE")),
             "operating": {
                 "output_speed_hz": speed_hz,
                 # 1 hp at 1772 rpm [2]: P / omega.
@@ -282,27 +286,25 @@ def _single_bearing() -> SimulationConfig:
     )
 
 
-def _housing_k(housing_hz: float) -> float:
-    """k_r of the CWRU supports (1 kg on 10 kg) for a housing mode at ``housing_hz``."""
-    return (10.0 / 11.0) * (2.0 * math.pi * housing_hz) ** 2
-
-
 #: The range of each value of a preset that no source fixes, for a dataset's ``[sweep]``:
 #: path -> (low, high), with the reason in docs/rigs.md. A path into the machine names the
 #: entry of a list by its number (``machine.bodies.1.mass_kg``).
 PRESET_RANGES: dict[str, dict[str, tuple[float, float]]] = {
     "cwru": {
         # Housing mode 4100-4220 Hz: the segments' scatter and one PSD bin either side.
-        "supports[*].sprung_stiffness_n_per_m": (_housing_k(4100.0), _housing_k(4220.0)),
+        "supports[*].sprung_stiffness_n_per_m": (
+            _cwru_support("DE", housing_hz=4100.0).sprung_stiffness_n_per_m,
+            _cwru_support("DE", housing_hz=4220.0).sprung_stiffness_n_per_m,
+        ),
         # zeta 1.4-3 % of the housing mode: the resolution to the highest segment.
         "supports[*].sprung_damping_n_s_per_m": (
-            2 * 0.014 * math.sqrt(_housing_k(4148.0) * 10.0 / 11.0),
-            2 * 0.030 * math.sqrt(_housing_k(4160.0) * 10.0 / 11.0),
+            _cwru_support("DE", housing_damping_ratio=0.014).sprung_damping_n_s_per_m,
+            _cwru_support("FE", housing_damping_ratio=0.030).sprung_damping_n_s_per_m,
         ),
         # Pedestal mode 398-844 Hz at 10 kg (the segments of both ends).
         "supports[*].pedestal_stiffness_n_per_m": (
-            10.0 * (2 * math.pi * 398.0) ** 2,
-            10.0 * (2 * math.pi * 844.0) ** 2,
+            _cwru_support("DE", pedestal_hz=398.0).pedestal_stiffness_n_per_m,
+            _cwru_support("FE", pedestal_hz=844.0).pedestal_stiffness_n_per_m,
         ),
         "bearings[*].clearance_m": (0.0, 20e-6),
         "bearings[*].damping_n_s_per_m": (877.6, 1376.8),

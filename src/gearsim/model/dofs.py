@@ -13,26 +13,12 @@ unloaded position [m]; y is vertical and is the gears' line of action, x horizon
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:
-    from gearsim.config.machine import MachineConfig
+from gearsim.config.gearbox import GearConfig, RigConfig, unsw_machine
+from gearsim.config.machine import MachineConfig
 
 __all__ = ["DOF_MAP", "DofMap", "machine_dof_map"]
 
-_ROTATIONAL = (
-    "theta_flywheel1",
-    "theta_shaft1",
-    "theta_pinion",
-    "theta_shaft2",
-    "theta_encoder1",
-    "theta_flywheel2",
-    "theta_shaft4",
-    "theta_gear",
-    "theta_shaft3",
-    "theta_encoder2",
-)
-_GEARS = ("x_pinion", "y_pinion", "x_gear", "y_gear")
 _PER_BEARING = ("x_shaft", "y_shaft", "x_pedestal", "y_pedestal", "y_casing")
 
 
@@ -76,27 +62,17 @@ class DofMap:
         return tuple(i for i, n in enumerate(self.names) if n.startswith("y_"))
 
 
-def _build(
-    rotational: tuple[str, ...],
-    bodies: tuple[str, ...],
-    n_bearings: int,
-    horizontal_housings: tuple[int, ...] = (),
-) -> DofMap:
-    names = list(rotational) + list(bodies)
-    for b in range(1, n_bearings + 1):
+def machine_dof_map(machine: MachineConfig, horizontal_housings: tuple[int, ...] = ()) -> DofMap:
+    """The DOF of ``machine``, in the order of the module's docstring; each bearing of
+    ``horizontal_housings`` (numbers 1..) adds ``x_casing<b>`` after its ``y_casing<b>``."""
+    names = [f"theta_{st.name}" for shaft in machine.shafts for st in shaft.stations]
+    names += [f"{axis}_{body.station}" for body in machine.bodies for axis in ("x", "y")]
+    for b in range(1, len(machine.bearings) + 1):
         names += [f"{q}{b}" for q in _PER_BEARING]
         if b in horizontal_housings:
             names.append(f"x_casing{b}")
     return DofMap(tuple(names))
 
 
-def machine_dof_map(machine: MachineConfig, horizontal_housings: tuple[int, ...] = ()) -> DofMap:
-    """The DOF of ``machine``, in the order of the module's docstring; each bearing of
-    ``horizontal_housings`` (numbers 1..) adds ``x_casing<b>`` after its ``y_casing<b>``."""
-    rotational = tuple(f"theta_{st.name}" for shaft in machine.shafts for st in shaft.stations)
-    bodies = tuple(f"{axis}_{body.station}" for body in machine.bodies for axis in ("x", "y"))
-    return _build(rotational, bodies, len(machine.bearings), horizontal_housings)
-
-
-#: The 34 DOF of the UNSW gearbox (``gearsim.config.machine.unsw_machine``).
-DOF_MAP: DofMap = _build(_ROTATIONAL, _GEARS, 4)
+#: The 34 DOF of the UNSW gearbox (``gearsim.config.gearbox.unsw_machine``).
+DOF_MAP: DofMap = machine_dof_map(unsw_machine(RigConfig(), GearConfig()))
