@@ -175,8 +175,8 @@ def mix_background(
         The sum; ``signal`` unchanged where either RMS is zero.
     """
     n = signal.size
-    reps = math.ceil(n / background.size)
-    source = np.tile(background, reps + 1) if reps > 1 else np.concatenate([background] * 2)
+    # Any start in the background leaves at least n samples after it.
+    source = np.tile(background, math.ceil(n / background.size) + 1)
     start = int(rng.integers(0, background.size))
     segment = source[start : start + n]
     ratio = float(rng.uniform(*ratio_db))
