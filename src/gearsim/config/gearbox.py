@@ -26,7 +26,10 @@ from gearsim.config.machine import (
     TorsionalLinkConfig,
 )
 
-__all__ = ["GearConfig", "RigConfig", "ToothFaultConfig", "unsw_machine"]
+__all__ = ["UNSW_BEARING_NAMES", "GearConfig", "RigConfig", "ToothFaultConfig", "unsw_machine"]
+
+#: Names of the UNSW gearbox's bearings: their numbers (1, 2 input shaft; 3, 4 output).
+UNSW_BEARING_NAMES: tuple[str, ...] = ("1", "2", "3", "4")
 
 
 class RigConfig(Frozen):
@@ -259,8 +262,8 @@ def unsw_machine(rig: RigConfig, gears: GearConfig) -> MachineConfig:
             body("gear", rig.gear_mass_kg, (3, 4), 1),
         ),
         bearings=tuple(
-            MachineBearingConfig(name=str(n), shaft="input" if n <= 2 else "output")
-            for n in (1, 2, 3, 4)
+            MachineBearingConfig(name=name, shaft="input" if name in ("1", "2") else "output")
+            for name in UNSW_BEARING_NAMES
         ),
         gear_pair=GearPairConfig(pinion="pinion", gear="gear"),
         drive_station="flywheel1",

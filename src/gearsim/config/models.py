@@ -24,7 +24,13 @@ from pydantic import Field, model_validator
 from gearsim.bearing_catalogue import CATALOGUE, catalogue_key
 from gearsim.config.base import FiniteFloat, Frozen, NonNegativeFloat, PositiveFloat, toml_text
 from gearsim.config.errors import SamplingWarning
-from gearsim.config.gearbox import GearConfig, RigConfig, ToothFaultConfig, unsw_machine
+from gearsim.config.gearbox import (
+    UNSW_BEARING_NAMES,
+    GearConfig,
+    RigConfig,
+    ToothFaultConfig,
+    unsw_machine,
+)
 from gearsim.config.machine import MAX_BEARINGS, MachineConfig
 from gearsim.errors import InvalidArgumentError
 
@@ -660,7 +666,7 @@ class SimulationConfig(Frozen):
         names = (
             [b.name for b in machine.bearings]
             if isinstance(machine, MachineConfig)
-            else ["1", "2", "3", "4"]
+            else list(UNSW_BEARING_NAMES)
         )
         data = dict(data)
         for section in ("fault", "roughness", "sensor"):
@@ -765,13 +771,13 @@ class SimulationConfig(Frozen):
     @property
     def n_bearings(self) -> int:
         """Number of bearings of the machine."""
-        return 4 if self.machine is None else len(self.machine.bearings)
+        return len(self.bearing_names)
 
     @property
     def bearing_names(self) -> tuple[str, ...]:
         """Names of bearings 1.. ('1'..'4' on the UNSW gearbox, e.g. 'DE', 'FE' on CWRU's)."""
         if self.machine is None:
-            return ("1", "2", "3", "4")
+            return UNSW_BEARING_NAMES
         return tuple(b.name for b in self.machine.bearings)
 
     def bearing_number(self, name: str | int) -> int:
