@@ -26,6 +26,7 @@ from pathlib import Path
 from gearsim.diagnostics import bearing_verdict
 from gearsim.io.recordings import read_recording, resolve_bearing
 from real_data import real_data_folder
+from tables import print_table
 
 FAMILIES = ("none", "outer", "inner", "ball", "cage", "uncertain")
 BEARINGS = {"DE": "skf6205", "FE": "skf6203"}
@@ -96,19 +97,6 @@ def summary(results: list[tuple[dict[str, str], str]]) -> list[tuple[str, str]]:
     ]
 
 
-def _table(title: str, header: list[str], rows: list[list[str]], markdown: bool) -> None:
-    print(f"\n{title}")
-    if markdown:
-        print("| " + " | ".join(header) + " |")
-        print("|" + "---|" * len(header))
-        for r in rows:
-            print("| " + " | ".join(r) + " |")
-        return
-    widths = [max(len(str(x)) for x in col) for col in zip(header, *rows, strict=True)]
-    for r in [header, *rows]:
-        print("  ".join(str(x).ljust(w) for x, w in zip(r, widths, strict=True)))
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--data", type=Path, default=None, help="folder with cwru_labels.csv")
@@ -129,7 +117,7 @@ def main() -> None:
         results.append((row, verdict))
         times.append(seconds)
     md = args.markdown
-    _table(
+    print_table(
         "Every record",
         ["file", "fault", "size [in]", "end", "load [HP]", "grade", "verdict", "outcome"],
         [
@@ -155,22 +143,22 @@ def main() -> None:
     for grade in ("Y", "P", "N"):
         sel = [(r, v) for r, v in results if r["sr2015_grade"].startswith(grade)]
         groups.append([f"grade {grade}", _share(sel)])
-    _table("Right by group", ["group", "right"], groups, md)
+    print_table("Right by group", ["group", "right"], groups, md)
     truth = ("none", "outer", "inner", "ball")
     counts = Counter((r["fault"], v) for r, v in results)
-    _table(
+    print_table(
         "Confusion matrix (rows: fault, columns: verdict)",
         ["fault", *FAMILIES],
         [[t, *[str(counts[t, c]) for c in FAMILIES]] for t in truth],
         md,
     )
-    _table("Summary", ["figure", "value"], [list(x) for x in summary(results)], md)
+    print_table("Summary", ["figure", "value"], [list(x) for x in summary(results)], md)
     changed = [
         [r["file"], reference[r["file"]], v, outcome(r, reference[r["file"]]), outcome(r, v)]
         for r, v in results
         if r["file"] in reference and reference[r["file"]] != v
     ]
-    _table(
+    print_table(
         f"Changed against 5908b98 ({len(changed)} records)",
         ["file", "5908b98", "now", "was", "is"],
         changed,

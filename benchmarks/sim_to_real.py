@@ -28,6 +28,7 @@ from gearsim.diagnostics import bearing_preset, bearing_verdict
 from gearsim.io.recordings import read_recording
 from gearsim.learn import load_model, model_verdict, signal_features, train
 from real_data import real_data_folder
+from tables import print_table
 
 BEARINGS = {"DE": "skf6205", "FE": "skf6203"}
 CLASSES = ("none", "inner", "outer", "ball")
@@ -35,19 +36,6 @@ FAULTS = ("inner", "outer", "ball")
 RULE_NAMES = ("none", "inner", "outer", "ball", "cage", "uncertain")
 SPEC = Path(__file__).resolve().parents[1] / "examples" / "cwru_sim2real.toml"
 SEGMENT_S = 1.0
-
-
-def _table(title: str, header: list[str], rows: list[list[str]], markdown: bool) -> None:
-    print(f"\n{title}")
-    if markdown:
-        print("| " + " | ".join(header) + " |")
-        print("|" + "---|" * len(header))
-        for r in rows:
-            print("| " + " | ".join(r) + " |")
-        return
-    widths = [max(len(str(x)) for x in col) for col in zip(header, *rows, strict=True)]
-    for r in [header, *rows]:
-        print("  ".join(str(x).ljust(w) for x, w in zip(r, widths, strict=True)))
 
 
 def recall(truth: list[str], pred: list[str], cls: str) -> float:
@@ -133,7 +121,7 @@ def leave_one_load_out(results: list[dict], c: float) -> tuple[list[str], list[s
 
 def confusion(title: str, truth, pred, columns, md: bool) -> None:
     counts = Counter(zip(truth, pred, strict=True))
-    _table(
+    print_table(
         title + " (rows: fault, columns: named)",
         ["fault", *columns],
         [[t, *[str(counts[t, c]) for c in columns]] for t in CLASSES if t in truth],
@@ -165,7 +153,7 @@ def main() -> None:
     print(f"model: {model!r}")
     results = evaluate(folder, model)
     md = args.markdown
-    _table(
+    print_table(
         "Every record",
         ["file", "fault", "size [in]", "end", "load [HP]", "rule", "model", "p", "segments"],
         [
@@ -194,7 +182,7 @@ def main() -> None:
         "rule-based verdict, per record": (truth, rule_pred),
         "real-trained, leave one load out, per record": (lolo_truth, lolo_pred),
     }
-    _table(
+    print_table(
         "Recall and balanced accuracy",
         ["method", "none", "inner", "outer", "ball", "balanced (inner/outer/ball)"],
         [
@@ -216,7 +204,7 @@ def main() -> None:
                     _pct(balanced(t, [r["model"] for r in sel])),
                 ]
             )
-    _table(
+    print_table(
         "Fault records named right, by group",
         ["group", "model", "rule", "model balanced"],
         groups,
