@@ -21,7 +21,6 @@ import hashlib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -130,8 +129,7 @@ def background_from_dict(raw: Any, base_dir: Path) -> BackgroundSpec:
 
 def load_background(spec: BackgroundSpec, fs_hz: float) -> dict[int, NDArray[np.float64]]:
     """Each bearing's background channel, resampled to ``fs_hz`` [the file's unit]."""
-    from scipy.signal import resample_poly
-
+    from gearsim.diagnostics.comparison import resample_to
     from gearsim.io.recordings import read_recording
 
     out = {}
@@ -141,10 +139,7 @@ def load_background(spec: BackgroundSpec, fs_hz: float) -> dict[int, NDArray[np.
             raise ConfigError(
                 f"model.background.fs_hz: {spec.file.name} does not state its rate; give it"
             )
-        ratio = Fraction(fs_hz / rec.fs_hz).limit_denominator(1000)
-        x = np.asarray(rec.signal, dtype=np.float64)
-        if ratio != 1:
-            x = resample_poly(x, ratio.numerator, ratio.denominator)
+        x = resample_to(rec.signal, rec.fs_hz, fs_hz)
         out[number] = x - x.mean()
     return out
 
