@@ -12,7 +12,7 @@ import tomllib
 import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Annotated, Any, TypeVar
 
 import typer
 
@@ -21,6 +21,16 @@ from gearsim.errors import GearsimError, shorten
 F = TypeVar("F", bound=Callable[..., Any])
 
 EXIT_USAGE = 2
+
+#: ``--workers/-j`` of the commands that simulate many cases (``dataset``, ``train``).
+WorkersOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--workers",
+        "-j",
+        help="Local worker processes [-] (default: all cores; 0: in-process).",
+    ),
+]
 
 
 def fail(message: str) -> None:

@@ -7,7 +7,13 @@ from typing import Annotated
 
 import typer
 
-from gearsim.cli.common import fail, friendly_errors, interrupt_status, option_errors
+from gearsim.cli.common import (
+    WorkersOpt,
+    fail,
+    friendly_errors,
+    interrupt_status,
+    option_errors,
+)
 
 # The library's argument -> the option it came from, for the library's refusals.
 _OPTIONS = {
@@ -31,14 +37,7 @@ def dataset(
     out: Annotated[
         Path, typer.Option("--out", "-o", help="Output folder (new, empty, or to resume).")
     ],
-    workers: Annotated[
-        int | None,
-        typer.Option(
-            "--workers",
-            "-j",
-            help="Local worker processes [-] (default: all cores; 0: in-process).",
-        ),
-    ] = None,
+    workers: WorkersOpt = None,
     dask_local: Annotated[
         int | None,
         typer.Option(

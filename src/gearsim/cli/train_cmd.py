@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from gearsim.cli.common import fail, friendly_errors, interrupt_status
+from gearsim.cli.common import WorkersOpt, fail, friendly_errors, interrupt_status
 
 
 def register(app: typer.Typer) -> None:
@@ -30,14 +30,7 @@ def train(
             "interrupted run resumes it.",
         ),
     ] = None,
-    workers: Annotated[
-        int | None,
-        typer.Option(
-            "--workers",
-            "-j",
-            help="Local worker processes [-] (default: all cores; 0: in-process).",
-        ),
-    ] = None,
+    workers: WorkersOpt = None,
     progress: Annotated[
         bool, typer.Option("--progress/--no-progress", help="Show progress bars.")
     ] = True,
