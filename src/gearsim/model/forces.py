@@ -220,7 +220,13 @@ def ball_fault_depth(
     angle0 = fault_f[FF_ANGLE0]
     shaft_ratio = fault_f[FF_SHAFT_RATIO]
     spin = fault_f[FF_SPIN0] + fault_f[FF_SPIN_RATIO] * theta_out
+    # A ball spall on a wandering spin axis meets a race on a random share of its passes:
+    # the draw of the nearest pass (half revolution h; outer at even h, inner at odd h),
+    # read here, unconditionally, like every parameter above.
     track = fault_f[FF_TRACK_PROBABILITY]
+    idx = FF_SIZE + int(math.floor(spin / math.pi + 0.5) - fault_f[FF_TRACK_PASS0])
+    idx = min(max(idx, FF_SIZE), fault_f.shape[0] - 1)
+    draw = fault_f[idx]
     depth = 0.0
     if kind == FAULT_OUTER:
         rel = _wrap(ball_angle - angle0)
@@ -235,25 +241,11 @@ def ball_fault_depth(
         inner = _spall_loss(
             _wrap(spin - math.pi) * r_ball, half, r_ball, r_inner, 1.0, cap, profile, parameter
         )
-        if track < 1.0:
-            # The spin axis wanders: the spall crosses a race's contact track on a random
-            # share of its passes (outer at spin = 2 pi m, inner at 2 pi m + pi).
-            outer *= _on_track(2.0 * math.floor(spin / TWO_PI + 0.5), fault_f)
-            inner *= _on_track(2.0 * math.floor((spin - math.pi) / TWO_PI + 0.5) + 1.0, fault_f)
-        depth = outer + inner
+        # Only the race of the nearest pass can touch the spall (it is far narrower than a
+        # half turn), so one draw decides; with a fixed axis (track 1) every pass meets.
+        on = 1.0 if track >= 1.0 or draw < track else 0.0
+        depth = (outer + inner) * on
     return depth
-
-
-@njit(cache=True, inline="always")
-def _on_track(half_turn: float, fault_f: np.ndarray) -> float:
-    """1 where a ball spall's pass ``half_turn`` (its half-revolution index) meets the
-    race's contact track, else 0: its uniform draw against the track probability."""
-    idx = FF_SIZE + int(half_turn - fault_f[FF_TRACK_PASS0])
-    if idx < FF_SIZE:
-        idx = FF_SIZE
-    if idx >= fault_f.shape[0]:
-        idx = fault_f.shape[0] - 1
-    return 1.0 if fault_f[idx] < fault_f[FF_TRACK_PROBABILITY] else 0.0
 
 
 @njit(cache=True, inline="always")
