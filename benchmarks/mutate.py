@@ -153,13 +153,14 @@ MUTATIONS: tuple[Mutation, ...] = (
         8,
         "outer-race spall arc with the inner-race radius",
         Edit(
-            FORCES,
-            "depth = _spall_loss(rel * r_outer, half, r_ball, r_outer,",
-            "depth = _spall_loss(rel * r_inner, half, r_ball, r_outer,",
+            "src/gearsim/model/fault_kinds.py",
+            "    r_o = ctx.race_radii_m[1]\n"
+            "    track = ContactTrack(1.0, 0.0, -ctx.position_rad, 0.0, r_o, r_o, -1.0)",
+            "    r_i, r_o = ctx.race_radii_m\n"
+            "    track = ContactTrack(1.0, 0.0, -ctx.position_rad, 0.0, r_i, r_o, -1.0)",
         ),
         "tests/validation/test_sawalhi_randall_2008_signatures.py::"
         "test_double_impulse_spacing_step_profile",
-        compiled=True,
     ),
     _m(
         9,

@@ -75,12 +75,7 @@ class Signal:
         return self.acceleration.shape[0] / self.fs
 
     def __repr__(self) -> str:
-        fault = self.config.fault
-        what = "healthy" if fault.kind == "none" else f"{fault.kind}-race spall"
-        if fault.kind == "ball":
-            what = "ball spall"
-        if fault.kind != "none":
-            what += f" on bearing {fault.bearing}"
+        what = self.config.fault.description
         snr = self.metadata.get("achieved_snr_db")
         noise = "no noise" if snr is None or not np.isfinite(snr) else f"SNR {snr:.1f} dB"
         return (

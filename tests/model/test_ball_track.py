@@ -74,4 +74,4 @@ def test_the_draws_follow_the_seed():
         )
     ).fault_f
     assert np.array_equal(a, b)
-    assert a.size > kn.FF_SIZE and not np.array_equal(a[kn.FF_SIZE :], c[kn.FF_SIZE :])
+    assert a.size > kn.FF_DRAWS and not np.array_equal(a[kn.FF_DRAWS :], c[kn.FF_DRAWS :])

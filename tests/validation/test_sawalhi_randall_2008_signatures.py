@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from scipy import signal as sps
 
+from gearsim.model import layout
 from gearsim.physics.spall import race_radii_m
 
 
@@ -156,7 +157,7 @@ def test_double_impulse_spacing_real_path(unsw):
     q = model.y0[:34]
     d = model.dofs
     dy = q[d.bearing(2, "y_shaft")] - q[d.bearing(2, "y_pedestal")]
-    angle = model.fault_f[5]
+    angle = model.fault_f[layout.FF_CENTRE]
     delta = dy * np.sin(angle) - b.clearance_m
     r_ball = b.ball_diameter_m / 2
     r_o = race_radii_m(b.ball_diameter_m, b.pitch_diameter_m)[1]

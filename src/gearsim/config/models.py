@@ -38,6 +38,7 @@ if TYPE_CHECKING:
     import numpy as np
 
 __all__ = [
+    "FAULT_KIND_DESCRIPTIONS",
     "BearingConfig",
     "ChannelConfig",
     "FaultConfig",
@@ -352,6 +353,14 @@ class SlipConfig(Frozen):
 
 
 FaultKind = Literal["none", "outer", "inner", "ball"]
+FAULT_KIND_DESCRIPTIONS: dict[str, str] = {
+    "none": "healthy",
+    "outer": "outer-race spall",
+    "inner": "inner-race spall",
+    "ball": "ball spall",
+}
+"""What each fault kind is, in words (``Signal``'s repr, reports). A kind's placement in the
+force field is its entry in ``gearsim.model.fault_kinds.FAULT_KINDS``."""
 
 
 class FaultConfig(Frozen):
@@ -421,6 +430,12 @@ class FaultConfig(Frozen):
         """The chosen profile's own parameter, as the kernel receives it (the ramp's
         ``ramp_fraction``; 0 for the profiles without one)."""
         return self.ramp_fraction if self.profile == "ramp" else 0.0
+
+    @property
+    def description(self) -> str:
+        """The fault in words: ``healthy``, or e.g. ``outer-race spall on bearing 2``."""
+        what = FAULT_KIND_DESCRIPTIONS[self.kind]
+        return what if self.kind == "none" else f"{what} on bearing {self.bearing}"
 
     @property
     def effective_width_m(self) -> float:

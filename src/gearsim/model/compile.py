@@ -31,8 +31,9 @@ from gearsim.model.assembly import (
 )
 from gearsim.model.blas import single_threaded_blas
 from gearsim.model.equilibrium import linearise_bearings, solve_static_equilibrium
+from gearsim.model.fault_kinds import healthy_fault, pack_fault
 from gearsim.model.mesh_table import mesh_stiffness_for_config
-from gearsim.physics.bearing_kinematics import ball_spin_speed_hz, cage_speed_hz
+from gearsim.physics.bearing_kinematics import cage_speed_hz
 from gearsim.physics.contact_stiffness import (
     BEARING_STEEL_POISSON_RATIO,
     BEARING_STEEL_YOUNGS_MODULUS_PA,
@@ -40,7 +41,7 @@ from gearsim.physics.contact_stiffness import (
     ball_bearing_hertz_constant,
 )
 from gearsim.physics.slip import slip_offset_knots_rad
-from gearsim.physics.spall import PROFILE_CODES, race_radii_m
+from gearsim.physics.spall import race_radii_m
 from gearsim.physics.transmission_error import te_noise_knots_m
 
 __all__ = [
@@ -48,21 +49,7 @@ __all__ = [
     "assemble_arrays",
     "compile_model",
     "hertz_constant_n_per_m1_5",
-    "shaft_rotation_sign",
 ]
-
-_FAULT_CODES = {
-    "none": kn.FAULT_NONE,
-    "outer": kn.FAULT_OUTER,
-    "inner": kn.FAULT_INNER,
-    "ball": kn.FAULT_BALL,
-}
-
-
-def shaft_rotation_sign(config: SimulationConfig, bearing: int) -> float:
-    """+1 where the shaft of ``bearing`` turns counter-clockwise (the UNSW input shaft,
-    bearings 1-2), -1 where it turns clockwise (the counter-rotating output shaft)."""
-    return 1.0 if config.shaft_ratio_of_bearing(bearing) > 0 else -1.0
 
 
 def _mesh_stiffness_table(config: SimulationConfig) -> tuple[np.ndarray, int]:
@@ -161,7 +148,7 @@ def _compile(config: SimulationConfig) -> CompiledModel:
         dy = q_healthy[bear_i[b, kn.BI_YS]] - q_healthy[bear_i[b, kn.BI_YP]]
         load_zone[b] = math.atan2(dy, dx)
     bear_f = arrays.bear_f.copy()
-    fault_i, fault_f = _pack_fault(config, load_zone, bear_f, arrays.ang_tab)
+    fault_i, fault_f = pack_fault(config, load_zone, bear_f, arrays.ang_tab)
     rough_i, rough_f, rough_profile = _pack_roughness(
         config, load_zone, stream_rng(config.seed, SeedStream.ROUGHNESS)
     )
@@ -219,6 +206,7 @@ def assemble_arrays(config: SimulationConfig) -> CompiledModel:
         t_end - t_start,
         stream_rng(config.seed, SeedStream.TRANSMISSION_ERROR),
     )
+    healthy_fault_i, healthy_fault_f = healthy_fault()
     return CompiledModel(
         config=config,
         dofs=structure.dofs,
@@ -232,9 +220,9 @@ def assemble_arrays(config: SimulationConfig) -> CompiledModel:
         bear_f=bear_f,
         ball_cs=ball_cs,
         slip=slip,
-        fault_i=np.zeros(4, dtype=np.int64),
+        fault_i=healthy_fault_i,
         load_zone_rad=np.zeros(len(config.bearings)),
-        fault_f=_healthy_fault_f(),
+        fault_f=healthy_fault_f,
         rough_i=np.zeros(2, dtype=np.int64),
         rough_f=np.zeros(2),
         rough_profile=np.zeros(2),
@@ -482,76 +470,6 @@ def _pack_roughness(
     if rough.race == "inner":
         rough_f[kn.RF_SHAFT_RATIO] = config.shaft_ratio_of_bearing(rough.bearing)
     return rough_i, rough_f, rough_profile
-
-
-def _pack_fault(
-    config: SimulationConfig,
-    load_zone_rad: np.ndarray,
-    bear_f: np.ndarray,
-    ang_tab: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """fault_i and fault_f of a localised fault, placed from the load zones; a ball fault
-    also sets the cage phase in ``bear_f`` (modified in place) so that the faulty ball
-    starts at its position, and, on a wandering spin axis, draws its passes over the run's
-    reference-shaft angles ``ang_tab[:, 0]``."""
-    fault = config.fault
-    fault_i, ff = np.zeros(4, dtype=np.int64), _healthy_fault_f()
-    if fault.kind == "none":
-        return fault_i, ff
-    b = fault.bearing - 1
-    bearing = config.bearings[b]
-    sign = shaft_rotation_sign(config, fault.bearing)
-    r_i, r_o = race_radii_m(bearing.ball_diameter_m, bearing.pitch_diameter_m)
-    ratio = config.shaft_ratio_of_bearing(fault.bearing)
-    position = load_zone_rad[b] + sign * math.radians(fault.position_deg)
-    fault_i[kn.FI_KIND] = _FAULT_CODES[fault.kind]
-    fault_i[kn.FI_BEARING] = b
-    fault_i[kn.FI_BALL] = fault.ball_index - 1
-    fault_i[kn.FI_PROFILE] = PROFILE_CODES[fault.profile]
-    ff[kn.FF_HALF_WIDTH] = 0.5 * fault.effective_width_m
-    ff[kn.FF_BALL_RADIUS] = 0.5 * bearing.ball_diameter_m
-    ff[kn.FF_R_OUTER] = r_o
-    ff[kn.FF_R_INNER] = r_i
-    ff[kn.FF_DEPTH_CAP] = fault.depth_m if fault.depth_m is not None else 1.0  # no cap
-    ff[kn.FF_PROFILE_PARAMETER] = fault.profile_parameter
-    if fault.kind == "outer":
-        ff[kn.FF_ANGLE0] = position
-    elif fault.kind == "inner":
-        ff[kn.FF_SHAFT_RATIO] = ratio
-        ff[kn.FF_ANGLE0] = position
-    else:
-        spin = ball_spin_speed_hz(
-            1.0, bearing.ball_diameter_m, bearing.pitch_diameter_m, bearing.contact_angle_deg
-        )
-        ff[kn.FF_SPIN_RATIO] = abs(ratio) * spin
-        ff[kn.FF_SPIN0] = math.radians(fault.spin_phase_deg)
-        # Put the faulty ball at ``position`` at t = 0.
-        n_balls = bearing.n_balls_per_row
-        bear_f[b, kn.BF_CAGE_PHASE] = position - 2.0 * math.pi * (fault.ball_index - 1) / n_balls
-        if fault.ball_track_probability < 1.0:
-            ff = _pack_ball_track(ff, fault.ball_track_probability, ang_tab, config.seed)
-    return fault_i, ff
-
-
-def _healthy_fault_f() -> np.ndarray:
-    """fault_f without a fault: zeros, and a spin axis that keeps its track."""
-    ff = np.zeros(kn.FF_SIZE)
-    ff[kn.FF_TRACK_PROBABILITY] = 1.0
-    return ff
-
-
-def _pack_ball_track(
-    ff: np.ndarray, probability: float, ang_tab: np.ndarray, seed: int
-) -> np.ndarray:
-    """``ff`` with a wandering spin axis: the probability and one uniform draw per half
-    revolution of the ball's spin over the run (its own random stream)."""
-    spin = ff[kn.FF_SPIN0] + ff[kn.FF_SPIN_RATIO] * ang_tab[[0, -1], 0]
-    first = math.floor(min(spin) / math.pi) - 2
-    n_passes = math.ceil(max(spin) / math.pi) + 2 - first
-    draws = stream_rng(seed, SeedStream.BALL_TRACK).uniform(size=n_passes)
-    ff[kn.FF_TRACK_PROBABILITY] = probability
-    ff[kn.FF_TRACK_PASS0] = first
-    return np.concatenate([ff, draws])
 
 
 def state_matrix(model: CompiledModel) -> np.ndarray:

@@ -63,18 +63,14 @@ from gearsim.model.layout import (
     CT_KNOT,
     CT_SIN,
     CT_SIZE,
-    FAULT_BALL,
-    FAULT_INNER,
     FAULT_NONE,
-    FAULT_OUTER,
-    FF_ANGLE0,
     FF_BALL_RADIUS,
+    FF_CENTRE,
+    FF_CENTRE_RATE,
     FF_DEPTH_CAP,
+    FF_DRAWS,
     FF_HALF_WIDTH,
     FF_PROFILE_PARAMETER,
-    FF_R_INNER,
-    FF_R_OUTER,
-    FF_SHAFT_RATIO,
     FF_SIZE,
     FF_SPIN0,
     FF_SPIN_RATIO,
@@ -83,6 +79,7 @@ from gearsim.model.layout import (
     FI_BALL,
     FI_BEARING,
     FI_KIND,
+    FI_N_TRACKS,
     FI_PROFILE,
     MF_C_M,
     MF_IN_RATIO,
@@ -139,6 +136,14 @@ from gearsim.model.layout import (
     RI_RACE,
     ROUGH_INNER,
     ROUGH_NONE,
+    TK_ARC_RADIUS,
+    TK_BALL_GAIN,
+    TK_OFFSET,
+    TK_RACE_RADIUS,
+    TK_SHAFT_GAIN,
+    TK_SHIFT,
+    TK_SIGN,
+    TK_SIZE,
     TWO_PI,
 )
 from gearsim.physics.hertz import hertz_contact_force_n
@@ -201,50 +206,68 @@ def shaft_motion(t: float, ang_tab: np.ndarray, ang_f: np.ndarray) -> tuple[floa
 
 
 @njit(cache=True, inline="always")
+def _track_loss(
+    o: int,
+    ball_angle: float,
+    theta_out: float,
+    fault_f: np.ndarray,
+    half: float,
+    r_ball: float,
+    cap: float,
+    profile: int,
+    parameter: float,
+) -> float:
+    """Contact loss of the contact track at ``fault_f[o:o + TK_SIZE]`` [m] (zero on an unused
+    slot, a track whose contact stays half a turn from the spall)."""
+    phase = (
+        fault_f[o + TK_BALL_GAIN] * ball_angle
+        + fault_f[o + TK_OFFSET]
+        + fault_f[o + TK_SHAFT_GAIN] * theta_out
+    )
+    arc = _wrap(phase - fault_f[o + TK_SHIFT]) * fault_f[o + TK_ARC_RADIUS]
+    race = fault_f[o + TK_RACE_RADIUS]
+    sign = fault_f[o + TK_SIGN]
+    return _spall_loss(arc, half, r_ball, race, sign, cap, profile, parameter)
+
+
+@njit(cache=True, inline="always")
 def ball_fault_depth(
     k: int, ball_angle: float, theta_out: float, fault_i: np.ndarray, fault_f: np.ndarray
 ) -> float:
-    """Contact loss of ball ``k`` of the faulty row [m] (Eqs. 16, 19 along the ball's path)."""
+    """Contact loss of ball ``k`` of the faulty row [m] (Eqs. 16, 19 along the ball's path).
+
+    The sum over the fault's contact tracks (:mod:`gearsim.model.fault_kinds`) of the spall
+    profile at each track's arc position; zero on a ball that does not carry a ball spall.
+    """
     # Parameters first, branches after, one return: inlined into the time loop, an array
     # read only on some paths keeps its reference count from being pruned (an atomic
-    # operation per use).
-    kind = fault_i[FI_KIND]
+    # operation per use). So both track slots are evaluated; an unused one gives zero.
     profile = fault_i[FI_PROFILE]
-    parameter = fault_f[FF_PROFILE_PARAMETER]
     ball = fault_i[FI_BALL]
+    parameter = fault_f[FF_PROFILE_PARAMETER]
     half = fault_f[FF_HALF_WIDTH]
     r_ball = fault_f[FF_BALL_RADIUS]
     cap = fault_f[FF_DEPTH_CAP]
-    r_outer = fault_f[FF_R_OUTER]
-    r_inner = fault_f[FF_R_INNER]
-    angle0 = fault_f[FF_ANGLE0]
-    shaft_ratio = fault_f[FF_SHAFT_RATIO]
+    first = _track_loss(
+        FF_SIZE, ball_angle, theta_out, fault_f, half, r_ball, cap, profile, parameter
+    )
+    second = _track_loss(
+        FF_SIZE + TK_SIZE, ball_angle, theta_out, fault_f, half, r_ball, cap, profile, parameter
+    )
     spin = fault_f[FF_SPIN0] + fault_f[FF_SPIN_RATIO] * theta_out
     # A ball spall on a wandering spin axis meets a race on a random share of its passes:
     # the draw of the nearest pass (half revolution h; outer at even h, inner at odd h),
     # read here, unconditionally, like every parameter above.
     track = fault_f[FF_TRACK_PROBABILITY]
-    idx = FF_SIZE + int(math.floor(spin / math.pi + 0.5) - fault_f[FF_TRACK_PASS0])
-    idx = min(max(idx, FF_SIZE), fault_f.shape[0] - 1)
+    idx = FF_DRAWS + int(math.floor(spin / math.pi + 0.5) - fault_f[FF_TRACK_PASS0])
+    idx = min(max(idx, FF_DRAWS), fault_f.shape[0] - 1)
     draw = fault_f[idx]
     depth = 0.0
-    if kind == FAULT_OUTER:
-        rel = _wrap(ball_angle - angle0)
-        depth = _spall_loss(rel * r_outer, half, r_ball, r_outer, -1.0, cap, profile, parameter)
-    elif kind == FAULT_INNER:
-        rel = _wrap(ball_angle - angle0 - shaft_ratio * theta_out)
-        depth = _spall_loss(rel * r_inner, half, r_ball, r_inner, 1.0, cap, profile, parameter)
-    elif kind == FAULT_BALL and k == ball:
-        outer = _spall_loss(
-            _wrap(spin) * r_ball, half, r_ball, r_outer, -1.0, cap, profile, parameter
-        )
-        inner = _spall_loss(
-            _wrap(spin - math.pi) * r_ball, half, r_ball, r_inner, 1.0, cap, profile, parameter
-        )
-        # Only the race of the nearest pass can touch the spall (it is far narrower than a
-        # half turn), so one draw decides; with a fixed axis (track 1) every pass meets.
+    if ball < 0 or k == ball:
+        # A spall far narrower than a half turn meets one race at a time, so one draw
+        # decides; with a fixed axis (track 1) every pass meets.
         on = 1.0 if track >= 1.0 or draw < track else 0.0
-        depth = (outer + inner) * on
+        depth = (first + second) * on
     return depth
 
 
@@ -254,24 +277,22 @@ def _balls_near_spall(
 ) -> tuple[int, int]:
     """Range (first, count) of ball indices (mod n) that can touch the spall now.
 
-    A race spall is narrower than the ball pitch, so only the ball nominally nearest to it
-    and its two neighbours (for slip) are checked; a ball spall concerns one ball; without a
-    fault the range is empty.
+    A race spall is narrower than the ball pitch, so only the ball nominally nearest to its
+    centre and its two neighbours (for slip) are checked; a ball spall concerns one ball;
+    without a fault the range is empty.
     """
-    kind = fault_i[FI_KIND]
-    first = fault_i[FI_BALL]
-    centre = fault_f[FF_ANGLE0]
-    shaft_ratio = fault_f[FF_SHAFT_RATIO]
-    count = 0
-    if kind == FAULT_BALL:
-        count = 1
-    elif kind != FAULT_NONE:
-        if kind == FAULT_INNER:
-            centre += shaft_ratio * theta_out
+    ball = fault_i[FI_BALL]
+    n_tracks = fault_i[FI_N_TRACKS]
+    centre = fault_f[FF_CENTRE] + fault_f[FF_CENTRE_RATE] * theta_out
+    first = ball
+    count = 1
+    if ball < 0:
         pitch = TWO_PI / n_balls
         nearest = int(math.floor((centre - cage) / pitch + 0.5))
         first = (nearest - 1) % n_balls
         count = 3
+    if n_tracks == 0:
+        count = 0
     return first, count
 
 

@@ -12,12 +12,16 @@ prefix        array                       content
 ``BF_*``      ``bear_f[b, :]`` float      Hertz constant [N/m^1.5], clearance [m], cos of the
                                           contact angle, cage/shaft speed ratio, cage phase
                                           [rad], slip table scale, linearised stiffness [N/m]
-``FI_*``      ``fault_i`` int             fault kind (``FAULT_*``), bearing, ball, depth
-                                          profile (``gearsim.physics.spall.PROFILE_*``)
-``FF_*``      ``fault_f`` float           half width [m], ball and race radii [m], depth cap
-                                          [m], angle at t = 0 [rad], shaft and spin ratios,
-                                          ramp fraction, a ball spall's track probability
-                                          and its per-pass draws after ``FF_SIZE``
+``FI_*``      ``fault_i`` int             fault kind (``gearsim.model.fault_kinds``; 0
+                                          healthy), bearing, the ball carrying the spall (-1:
+                                          a race spall), depth profile
+                                          (``gearsim.physics.spall.PROFILE_*``), tracks
+``FF_*``      ``fault_f`` float           half width [m], ball radius [m], depth cap [m],
+                                          profile parameter, the spall centre and its rate
+                                          [rad, -], a ball spall's spin phase and ratio and
+                                          track probability; after ``FF_SIZE`` its contact
+                                          tracks (``TK_*``), then a wandering spin axis's
+                                          per-pass draws
 ``RI_*``      ``rough_i`` int             rough race (``ROUGH_*``) and bearing
 ``RF_*``      ``rough_f`` float           profile origin [rad], shaft ratio
 ``MI_*``      ``mesh_i`` int              DOF indices of the gear pair
@@ -50,14 +54,24 @@ BI_XS, BI_YS, BI_XP, BI_YP, BI_NBALLS, BI_NROWS = 0, 1, 2, 3, 4, 5
 BF_KB, BF_CLEARANCE, BF_COS_ALPHA, BF_CAGE_RATIO, BF_CAGE_PHASE = 0, 1, 2, 3, 4
 BF_SLIP_PER_RAD, BF_SLIP_THETA0, BF_KXX, BF_KXY, BF_KYX, BF_KYY = 5, 6, 7, 8, 9, 10
 BF_SIZE = 11
-# Localised fault.
-FI_KIND, FI_BEARING, FI_BALL, FI_PROFILE = 0, 1, 2, 3
-FF_HALF_WIDTH, FF_BALL_RADIUS, FF_R_OUTER, FF_R_INNER, FF_DEPTH_CAP = 0, 1, 2, 3, 4
-FF_ANGLE0, FF_SHAFT_RATIO, FF_SPIN_RATIO, FF_SPIN0, FF_PROFILE_PARAMETER = 5, 6, 7, 8, 9
-FF_TRACK_PROBABILITY, FF_TRACK_PASS0 = 10, 11
-FF_SIZE = 12
-# A ball spall on a wandering spin axis: fault_f[FF_SIZE + h - FF_TRACK_PASS0] is the uniform
-# draw of the spall's half-revolution h (a race contact when below FF_TRACK_PROBABILITY).
+# Localised fault (the kinds: gearsim.model.fault_kinds).
+FI_KIND, FI_BEARING, FI_BALL, FI_PROFILE, FI_N_TRACKS = 0, 1, 2, 3, 4
+FI_SIZE = 5
+FF_HALF_WIDTH, FF_BALL_RADIUS, FF_DEPTH_CAP, FF_PROFILE_PARAMETER = 0, 1, 2, 3
+FF_CENTRE, FF_CENTRE_RATE, FF_SPIN0, FF_SPIN_RATIO = 4, 5, 6, 7
+FF_TRACK_PROBABILITY, FF_TRACK_PASS0 = 8, 9
+FF_SIZE = 10
+# Contact track t at fault_f[FF_SIZE + TK_SIZE * t + TK_*]: the phase
+# TK_BALL_GAIN * psi_k + TK_SHAFT_GAIN * theta + TK_OFFSET read at wrap(phase - TK_SHIFT) *
+# TK_ARC_RADIUS on a race of radius TK_RACE_RADIUS and curvature sign TK_SIGN.
+TK_BALL_GAIN, TK_SHAFT_GAIN, TK_OFFSET, TK_SHIFT = 0, 1, 2, 3
+TK_ARC_RADIUS, TK_RACE_RADIUS, TK_SIGN = 4, 5, 6
+TK_SIZE = 7
+TK_MAX = 2  # track slots in fault_f (a spall on a ball meets two races); unused ones zero
+# A ball spall on a wandering spin axis: after the track slots, fault_f[FF_DRAWS + h -
+# FF_TRACK_PASS0] is the uniform draw of the spall's half-revolution h (a race contact when
+# below FF_TRACK_PROBABILITY).
+FF_DRAWS = FF_SIZE + TK_MAX * TK_SIZE
 # Rough race.
 RI_RACE, RI_BEARING = 0, 1
 RF_ORIGIN, RF_SHAFT_RATIO = 0, 1
@@ -79,4 +93,4 @@ MT_SIZE = 8
 CT_COS, CT_SIN, CT_KNOT, CT_FRAC = 0, 1, 2, 3
 CT_SIZE = 4
 
-FAULT_NONE, FAULT_OUTER, FAULT_INNER, FAULT_BALL = 0, 1, 2, 3
+FAULT_NONE = 0  # fault_i[FI_KIND] of a healthy machine; the kinds' codes: fault_kinds
