@@ -21,17 +21,7 @@ PUBLISHED = {
 CASES = [
     ("inner", "DE", {"inner"}),
     ("outer", "DE", {"outer"}),
-    pytest.param(
-        "ball",
-        "DE",
-        {"ball", "uncertain"},
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="named outer: on the 6205 2 BPFO lies 1.4 % from 3 BSF, and the simulated "
-            "ball's cage-modulated comb (2 BSF - 3 FTF, ...) puts lines 1.8 % below 1, 3 and "
-            "5 x BPFO, inside the outer family's slip range (docs/rigs.md)",
-        ),
-    ),
+    ("ball", "DE", {"ball", "uncertain"}),
     ("inner", "FE", {"inner"}),
     ("outer", "FE", {"outer"}),
 ]

@@ -76,11 +76,12 @@ def test_line_equally_near_two_predictions_is_shared() -> None:
     shared = 2 * f.bpfo_hz
     bsf = shared / (4 - 2 * f.ftf_hz / f.bsf_hz)
     assert abs(bsf / f.bsf_hz - 1) < 0.02
-    # (2 BSF - FTF then falls on 1 BPFO too; 3 BPFO = 6 BSF - 3 FTF is no ball line.)
-    outer = _family("outer", f.bpfo_hz, [_line(f"{k}xBPFO", k * f.bpfo_hz) for k in (1, 2, 3)])
+    # (2 BSF - FTF then falls on 1 BPFO too, and 6 BSF - 3 FTF on 3 BPFO; 4 BPFO lies 1.7 Hz
+    # from every ball line.)
+    outer = _family("outer", f.bpfo_hz, [_line(f"{k}xBPFO", k * f.bpfo_hz) for k in (1, 2, 4)])
     ball = _family("ball", f.bsf_hz, [_line("2xBSF", 2 * bsf), _line("4xBSF", 4 * bsf)])
     ev_outer, _ = exclusive_evidence((outer, ball), f, {"s": RES})
-    assert ev_outer.exclusive_lines == ("3xBPFO",)
+    assert ev_outer.exclusive_lines == ("4xBPFO",)
     assert not ev_outer.stands_alone  # one harmonic of its own is not a comb
     assert ev_outer.explained_by == ("ball",)
 

@@ -105,11 +105,12 @@ def model_lines_hz(
     """Every line a family's fault puts into the envelope spectrum up to ``top_hz`` [Hz].
 
     outer: n FTF for every n (k BPFO = k Z FTF, and the cage harmonics between them that
-    unequal balls add); inner: k BPFI + m shaft, |m| <= 2 (load-zone modulation); ball: k BSF + m
-    FTF, |m| <= 2 (the ball enters and leaves the load zone once per cage revolution: like the
+    unequal balls add); inner: k BPFI + m shaft, |m| <= 3 (load-zone modulation); ball: k BSF + m
+    FTF, |m| <= 3 (the ball enters and leaves the load zone once per cage revolution: like the
     inner race's load-zone modulation at the shaft rate, that modulation is periodic but not
-    sinusoidal, so its second harmonic is there too; odd k for unequal impacts on the two
-    races), k >= 0 (k = 0: the modulation itself, FTF and 2 FTF); cage: k FTF,
+    sinusoidal, so its harmonics up to the third are there too, see
+    :data:`gearsim.diagnostics.families.LOAD_ZONE_HARMONICS`; odd k for unequal impacts on the
+    two races), k >= 0 (k = 0: the modulation itself, FTF, 2 FTF and 3 FTF); cage: k FTF,
     k = 1..4 (its searched comb: the higher cage harmonics k Z FTF are the BPFO comb and
     belong to the outer race).
 

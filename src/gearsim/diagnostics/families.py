@@ -193,8 +193,8 @@ def _outer_model(fam, f0, freqs, top):
 
 
 def _modulated_model(fam, f0, freqs, top, first_order):
-    # k f0 + m f_mod, |m| <= model_sideband_orders: a load-zone modulation is periodic but not
-    # sinusoidal, so its second harmonic is there too.
+    # k f0 + m f_mod, |m| <= model_sideband_orders: the load-zone modulation (see
+    # LOAD_ZONE_HARMONICS) is periodic but not sinusoidal, so its harmonics are there too.
     k = np.arange(first_order, int(top / f0) + 2)
     m = np.arange(-fam.model_sideband_orders, fam.model_sideband_orders + 1)
     out = (k[:, None] * f0 + m[None, :] * fam.modulation_hz(freqs, f0)).ravel()
@@ -221,6 +221,19 @@ _MODULATIONS: dict[str, Callable[[BearingFrequencies, float], float]] = {
     "cage": _cage_of_ball,
 }
 
+# Harmonics of the load-zone modulation that the attribution model of a modulated family
+# (inner race at the shaft speed, ball at the cage speed) predicts: k f0 + m f_mod, |m| <= 3.
+# A fault carried through the load zone is struck with the load there, Stribeck's distribution
+# q(psi) = q_max [1 - (1 - cos psi) / (2 eps)]^1.5 (ball bearings; eps = 0.5, a 180 degree
+# zone, for a radial load without clearance, smaller eps with clearance); the squared envelope
+# is modulated by q^2, whose Fourier series at eps = 0.5 (cos^3 psi on |psi| < 90 deg) is
+# 1, 0.88, 0.60, 0.29, 0.09, 0 at m = 0...5 (0, -1.1, -4.4, -10.6, -21.3 dB), and with
+# clearance falls more slowly (eps = 0.25: 0, -0.5, -2.1, -4.8, -8.9 dB). The third
+# harmonic is within 11 dB of the carrier (m = 0) for every load zone of half the circumference
+# or less; the fourth depends on the clearance (McFadden & Smith 1984; Randall & Antoni 2011,
+# Sec. 2.1, Fig. 3).
+LOAD_ZONE_HARMONICS = 3
+
 FAULT_FAMILIES: dict[str, FaultFamily] = {
     "outer": FaultFamily(
         "outer", "BPFO", "bpfo_hz", (1, 2, 3, 4, 5), (1, 2, 3, 4, 5), (), "", (("h",),), 0
@@ -234,7 +247,7 @@ FAULT_FAMILIES: dict[str, FaultFamily] = {
         (1, 2, 3),
         "shaft",
         (("h",), ("h", "s")),
-        2,
+        LOAD_ZONE_HARMONICS,
     ),
     "ball": FaultFamily(
         "ball",
@@ -245,7 +258,7 @@ FAULT_FAMILIES: dict[str, FaultFamily] = {
         (2, 4, 6),
         "cage",
         (("h",), ("h", "s"), ("h", "s", "o")),
-        2,
+        LOAD_ZONE_HARMONICS,
     ),
     "cage": FaultFamily(
         "cage", "FTF", "ftf_hz", (1, 2, 3, 4), (1, 2, 3, 4), (), "", (("h",),), 0, False
