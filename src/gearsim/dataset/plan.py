@@ -26,6 +26,7 @@ from gearsim.config import (
     format_validation_error,
 )
 from gearsim.dataset.spec import (
+    CHANNELS,
     ChoiceParam,
     DatasetSpec,
     GridParam,
@@ -210,10 +211,23 @@ def plan_cases(spec: DatasetSpec) -> tuple[Case, ...]:
                 config = _validate(data)
             except ConfigError as exc:
                 raise ConfigError(f"case {index} (class {cls.label!r}): {exc}") from None
+            _check_channels(spec.dataset.channels, config, f"case {index} (class {cls.label!r})")
             params = {p: _read(config, p) for p in sorted(values)}
             cases.append(Case(index, k, cls.label, params, config))
             index += 1
     return tuple(cases)
+
+
+def _check_channels(channels: tuple[str, ...], config: SimulationConfig, where: str) -> None:
+    """Refuse a stored channel named after an accelerometer that the case does not have."""
+    names = [c.channel_name for c in config.channels]
+    for name in channels:
+        if name not in CHANNELS and name not in names:
+            raise ConfigError(
+                f"{where}: dataset.channels: {name!r} is no accelerometer of the case (its "
+                f"sensors: {', '.join(names)}); name it in sensors, e.g. sensors = "
+                f'["{name}"]'
+            )
 
 
 def _read(config: SimulationConfig, path: str) -> Scalar:

@@ -37,15 +37,17 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from gearsim.config import ConfigError, SimulationConfig, format_validation_error, read_toml
 from gearsim.config.models import FaultKind
 from gearsim.config.paths import parse_path
+from gearsim.dataset.channels import ACCELEROMETER_NAME, CHANNELS
 
 __all__ = [
+    "ACCELEROMETER_NAME",
     "CHANNELS",
     "MAX_CASES",
     "ChoiceParam",
@@ -61,8 +63,6 @@ __all__ = [
     "sweep_path_column",
 ]
 
-CHANNELS: tuple[str, ...] = ("acceleration", "clean_acceleration", "tacho")
-"""Signal channels a dataset may store (attributes of ``gearsim.simulate.Signal``)."""
 
 Scalar = bool | int | float | str
 
@@ -364,7 +364,8 @@ class DatasetSection(_Frozen):
         Store signals as float32 (half the space) instead of float64.
     channels : tuple of str
         Signal channels to store: 'acceleration' (with noise, always first),
-        'clean_acceleration', 'tacho'.
+        'clean_acceleration', 'tacho', and the name of any accelerometer of the cases'
+        ``sensors`` (its signal with noise, e.g. 'DE' and 'FE' of the ``cwru`` preset).
     description : str
         Free text kept with the dataset.
     """
@@ -374,9 +375,7 @@ class DatasetSection(_Frozen):
     n_samples: Annotated[int, Field(ge=16, le=200_000_000)] | None = None
     duration_s: Annotated[float, Field(gt=0, le=3600)] | None = None
     float32: bool = False
-    channels: Annotated[
-        tuple[Literal["acceleration", "clean_acceleration", "tacho"], ...], Field(min_length=1)
-    ] = ("acceleration",)
+    channels: Annotated[tuple[str, ...], Field(min_length=1)] = ("acceleration",)
     description: str = ""
 
     @model_validator(mode="after")
@@ -388,6 +387,12 @@ class DatasetSection(_Frozen):
                 "channels: must start with 'acceleration' and name each channel once, "
                 f"got {list(self.channels)}"
             )
+        for name in self.channels:
+            if name not in CHANNELS and not ACCELEROMETER_NAME.match(name):
+                raise ValueError(
+                    f"channels: {name[:40]!r} is neither {', '.join(CHANNELS)} nor an "
+                    "accelerometer's name (letters, digits and underscores, at most 32)"
+                )
         return self
 
 

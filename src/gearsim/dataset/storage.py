@@ -50,6 +50,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from gearsim.atomic_files import atomic_path, atomic_write_bytes, describe_os_error, open_lock_file
+from gearsim.dataset.channels import ACCELEROMETER_NAME
 from gearsim.errors import GearsimError
 
 if TYPE_CHECKING:
@@ -261,10 +262,11 @@ def _check_manifest(path: Path, manifest: Mapping[str, Any]) -> None:
     if not isinstance(channels, list) or not channels:
         raise DatasetError(f"{where}: channels must be a non-empty list")
     for name in channels:
-        if name not in _UNITS:
+        if not isinstance(name, str) or not (name in _UNITS or ACCELEROMETER_NAME.match(name)):
             raise DatasetError(
                 f"{where}: lists channel {str(name)[:60]!r}, which gearsim does not store "
-                f"({', '.join(_UNITS)}); the manifest was edited or damaged"
+                f"({', '.join(_UNITS)} or an accelerometer's name); the manifest was edited "
+                "or damaged"
             )
         if not (path / SIGNALS / str(name) / ".zarray").is_file():
             raise DatasetError(
@@ -395,7 +397,9 @@ class DatasetStore:
                     fill_value=np.nan,
                     compressors=compressor,
                 )
-                arr.attrs.update({"_ARRAY_DIMENSIONS": ["case", "time"], "units": _UNITS[name]})
+                arr.attrs.update(
+                    {"_ARRAY_DIMENSIONS": ["case", "time"], "units": _UNITS.get(name, "m/s^2")}
+                )
             # Coordinates without a fill value, so CF decoding (xarray) masks nothing.
             case = root.create_array(
                 "case", shape=(n_cases,), dtype="int64", fill_value=None, compressors=compressor

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from gearsim.dataset.backends import resolve_simulator
+from gearsim.dataset.channels import CHANNELS
 
 if TYPE_CHECKING:
     from gearsim.config import SimulationConfig
@@ -100,6 +101,13 @@ def _anonymous_bytes() -> int:
     return 0 if anonymous is None else anonymous
 
 
+def _channel(signal: Any, name: str) -> Any:
+    """A stored channel: a ``Signal`` attribute (``CHANNELS``) or a named accelerometer."""
+    if name in CHANNELS:
+        return getattr(signal, name)
+    return signal.channel_acceleration[:, signal.channel_names.index(name)]
+
+
 def run_case(
     index: int,
     config: SimulationConfig,
@@ -116,7 +124,8 @@ def run_case(
     config : SimulationConfig
         The case's validated configuration (its seed included).
     channels : tuple of str
-        Signal attributes to return ('acceleration', 'clean_acceleration', 'tacho').
+        Signal attributes to return ('acceleration', 'clean_acceleration', 'tacho'), or the
+        names of accelerometers of ``config.sensors`` (their signals with noise).
     dtype : {'float32', 'float64'}
         Storage type, applied here so less data travels back.
     simulator : callable, optional
@@ -135,7 +144,7 @@ def run_case(
     start = time.perf_counter()
     try:
         signal = resolve_simulator(simulator)(config, progress=False)
-        arrays = {name: np.asarray(getattr(signal, name), dtype=dtype) for name in channels}
+        arrays = {name: np.asarray(_channel(signal, name), dtype=dtype) for name in channels}
         expected = config.sampling.samples
         for name, data in arrays.items():
             if data.shape != (expected,):
