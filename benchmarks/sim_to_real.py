@@ -49,6 +49,25 @@ def balanced(truth: list[str], pred: list[str], classes: tuple[str, ...] = FAULT
     return float(np.nanmean([recall(truth, pred, c) for c in classes]))
 
 
+def graded_right(row: dict, pred: str) -> bool:
+    """The CWRU benchmark's scoring (``cwru_benchmark.py``): right when the fault is named,
+    or, on a record that Smith & Randall (2015) grade not diagnosable (N), when no fault is
+    named (``none``, or the rule-based verdict's ``uncertain``)."""
+    no_name = pred in ("none", "uncertain")
+    return pred == row["fault"] or (row["sr2015_grade"].startswith("N") and no_name)
+
+
+def graded_balanced(results: list[dict], key: str) -> tuple[float, dict[str, str]]:
+    """Balanced accuracy over the faults with :func:`graded_right`, and each class's share."""
+    shares, recalls = {}, []
+    for cls in FAULTS:
+        sel = [r for r in results if r["fault"] == cls]
+        k = sum(graded_right(r, r[key]) for r in sel)
+        shares[cls] = f"{k} of {len(sel)}"
+        recalls.append(k / len(sel))
+    return float(np.mean(recalls)), shares
+
+
 def _pct(x: float) -> str:
     return "-" if not np.isfinite(x) else f"{100 * x:.0f} %"
 
@@ -189,6 +208,17 @@ def main() -> None:
             [name, *[_pct(recall(t, p, c)) for c in CLASSES], _pct(balanced(t, p))]
             for name, (t, p) in methods.items()
         ],
+        md,
+    )
+    graded = []
+    for name, key in (("model, per record", "model"), ("rule-based verdict", "rule")):
+        score, shares = graded_balanced(results, key)
+        graded.append([name, *shares.values(), _pct(score)])
+    print_table(
+        "Scored as the CWRU benchmark scores: a record graded not diagnosable (N, Smith & "
+        "Randall 2015) is right when named its fault or none",
+        ["method", "inner", "outer", "ball", "balanced"],
+        graded,
         md,
     )
     groups = []
