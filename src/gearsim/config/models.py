@@ -572,11 +572,21 @@ class SensorConfig(Frozen):
         pedestal x_p.
     record_states : bool
         Also return every DOF's displacement and velocity at each sample.
+    mounting_resonance_hz : float or None
+        Mounted resonance of every accelerometer of the run, below fs / 2 [Hz]: the sensor on
+        a compliant mount (a magnetic base: a few kHz) reads the surface through the
+        base-excitation transmissibility (``gearsim.measurement.mounting``). None: a rigid
+        mount, the surface acceleration itself (the paper's reading).
+    mounting_damping_ratio : float or None
+        Damping ratio of the mount, in (0, 1] [-]; None gives 0.05 (about +20 dB at the
+        resonance). Used only with ``mounting_resonance_hz``.
     """
 
     bearing: Annotated[int, Field(ge=1, le=4)] | None = None
     direction: Literal["vertical", "horizontal"] = "vertical"
     record_states: bool = False
+    mounting_resonance_hz: Annotated[float, Field(gt=0, le=1e6, allow_inf_nan=False)] | None = None
+    mounting_damping_ratio: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] | None = None
 
 
 class ChannelConfig(Frozen):
@@ -752,6 +762,16 @@ class SimulationConfig(Frozen):
         for name in names:
             if names.count(name) > 1:
                 raise ValueError(f"sensors: channel name {name!r} is given twice")
+        return self
+
+    @model_validator(mode="after")
+    def _mounting_below_nyquist(self) -> SimulationConfig:
+        f_m = self.sensor.mounting_resonance_hz
+        nyquist = 0.5 * self.sampling.fs_hz
+        if f_m is not None and f_m >= nyquist:
+            raise ValueError(
+                f"sensor.mounting_resonance_hz: must be below fs / 2 = {nyquist:g} Hz, got {f_m:g}"
+            )
         return self
 
     @model_validator(mode="after")

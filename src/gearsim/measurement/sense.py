@@ -1,9 +1,10 @@
 """sense(): from the integrated dynamics to what the instruments record.
 
-The accelerometer reads the casing (or pedestal) acceleration that ``solve`` computed, plus
-measurement noise at the configured signal-to-noise ratio; the tacho marks each revolution of
-the output shaft. Because the noise has a random stream of its own (``SeedStream.NOISE``),
-one solution can be sensed at several noise levels without integrating it again.
+The accelerometer reads the casing (or pedestal) acceleration that ``solve`` computed, through
+its mounting when one is set (``gearsim.measurement.mounting``), plus measurement noise at the
+configured signal-to-noise ratio; the tacho marks each revolution of the output shaft. Because
+the noise has a random stream of its own (``SeedStream.NOISE``), one solution can be sensed at
+several noise levels without integrating it again.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from gearsim._version import __version__
 from gearsim.config.io import config_hash, config_to_toml
 from gearsim.config.seeds import channel_noise_rng
 from gearsim.integrate.solve import Solution
+from gearsim.measurement.mounting import DEFAULT_MOUNTING_DAMPING_RATIO, mounted_acceleration
 from gearsim.measurement.noise import add_noise
 from gearsim.measurement.tacho import tacho_from_angle
 from gearsim.model.compile import CompiledModel
@@ -67,12 +69,21 @@ def sense(
     n = solution.acceleration.shape[0]
     fs = config.sampling.fs_hz
     clean = solution.acceleration
-    noisy, achieved = add_noise(
-        clean, channel_noise_rng(config.seed, 0), config.noise.kind, config.noise.snr_db
-    )
     channels = solution.channel_acceleration
     if channels is None:
         channels = clean[:, None]
+    if config.sensor.mounting_resonance_hz is not None:
+        damping = config.sensor.mounting_damping_ratio
+        channels = mounted_acceleration(
+            channels,
+            config.sensor.mounting_resonance_hz,
+            DEFAULT_MOUNTING_DAMPING_RATIO if damping is None else damping,
+            fs,
+        )
+        clean = np.ascontiguousarray(channels[:, 0])
+    noisy, achieved = add_noise(
+        clean, channel_noise_rng(config.seed, 0), config.noise.kind, config.noise.snr_db
+    )
     noisy_channels = np.empty_like(channels)
     noisy_channels[:, 0] = noisy
     achieved_all = [achieved]
