@@ -91,6 +91,8 @@ BOUNDS: dict[tuple[str, str], dict[str, float]] = {
     ("SamplingConfig", "n_samples"): {"ge": 16, "le": 200_000_000},
     ("SamplingConfig", "duration_s"): {"gt": 0, "le": 3600},
     ("SensorConfig", "bearing"): {"ge": 1, "le": 4},
+    ("SensorConfig", "mounting_resonance_hz"): {"gt": 0, "le": 1e6},
+    ("SensorConfig", "mounting_damping_ratio"): {"gt": 0, "le": 1},
     ("SimulationConfig", "seed"): {"ge": 0, "lt": 2**63},
     ("SlipConfig", "slip_percent"): {"ge": 0, "le": 10},
     ("SolverConfig", "substeps"): {"ge": 1, "le": 512},
