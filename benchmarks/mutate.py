@@ -488,8 +488,8 @@ MUTATIONS: tuple[Mutation, ...] = (
         "a ball spall on a wandering axis meets the races on every pass",
         Edit(
             "src/gearsim/model/forces.py",
-            "        on = 1.0 if track >= 1.0 or draw < track else 0.0\n",
-            "        on = 1.0\n",
+            "    return 1.0 if track >= 1.0 or draw < track else 0.0\n",
+            "    return 1.0\n",
         ),
         "tests/model/test_ball_track.py",
     ),

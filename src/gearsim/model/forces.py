@@ -207,27 +207,102 @@ def shaft_motion(t: float, ang_tab: np.ndarray, ang_f: np.ndarray) -> tuple[floa
 
 @njit(cache=True, inline="always")
 def _track_loss(
-    o: int,
+    ball_gain: float,
+    shaft_gain: float,
+    offset: float,
+    shift: float,
+    arc_radius: float,
+    race_radius: float,
+    sign: float,
     ball_angle: float,
     theta_out: float,
-    fault_f: np.ndarray,
     half: float,
     r_ball: float,
     cap: float,
     profile: int,
     parameter: float,
 ) -> float:
-    """Contact loss of the contact track at ``fault_f[o:o + TK_SIZE]`` [m] (zero on an unused
-    slot, a track whose contact stays half a turn from the spall)."""
-    phase = (
-        fault_f[o + TK_BALL_GAIN] * ball_angle
-        + fault_f[o + TK_OFFSET]
-        + fault_f[o + TK_SHAFT_GAIN] * theta_out
+    """Contact loss on one contact track (``TK_*`` slots, read by the caller) [m]."""
+    phase = ball_gain * ball_angle + offset + shaft_gain * theta_out
+    arc = _wrap(phase - shift) * arc_radius
+    return _spall_loss(arc, half, r_ball, race_radius, sign, cap, profile, parameter)
+
+
+@njit(cache=True, inline="always")
+def pass_meets_race(theta_out: float, fault_f: np.ndarray) -> float:
+    """1 where the spall's current pass meets a race, else 0 (always 1 on a fixed track).
+
+    A ball spall on a wandering spin axis meets a race on a random share of its passes: the
+    draw of the nearest pass (half revolution h of the spin; outer at even h, inner at odd h).
+    A spall far narrower than a half turn meets one race at a time, so one draw decides.
+    Evaluated once per instant, for every ball.
+    """
+    spin = fault_f[FF_SPIN0] + fault_f[FF_SPIN_RATIO] * theta_out
+    track = fault_f[FF_TRACK_PROBABILITY]
+    idx = FF_DRAWS + int(math.floor(spin / math.pi + 0.5) - fault_f[FF_TRACK_PASS0])
+    idx = min(max(idx, FF_DRAWS), fault_f.shape[0] - 1)
+    draw = fault_f[idx]
+    return 1.0 if track >= 1.0 or draw < track else 0.0
+
+
+@njit(cache=True, inline="always")
+def _contact_loss(
+    k: int,
+    ball_angle: float,
+    theta_out: float,
+    meets: float,
+    fault_i: np.ndarray,
+    fault_f: np.ndarray,
+) -> float:
+    """Contact loss of ball ``k`` [m] given :func:`pass_meets_race` at this instant."""
+    # Parameters first, branches after, one return: inlined into the time loop, an array
+    # read only on some paths keeps its reference count from being pruned (an atomic
+    # operation per use). So both track slots are read here; the second is evaluated only
+    # for a fault that has it.
+    profile = fault_i[FI_PROFILE]
+    ball = fault_i[FI_BALL]
+    n_tracks = fault_i[FI_N_TRACKS]
+    parameter = fault_f[FF_PROFILE_PARAMETER]
+    half = fault_f[FF_HALF_WIDTH]
+    r_ball = fault_f[FF_BALL_RADIUS]
+    cap = fault_f[FF_DEPTH_CAP]
+    o = FF_SIZE
+    a1, b1, c1, d1 = (
+        fault_f[o + TK_BALL_GAIN],
+        fault_f[o + TK_SHAFT_GAIN],
+        fault_f[o + TK_OFFSET],
+        fault_f[o + TK_SHIFT],
     )
-    arc = _wrap(phase - fault_f[o + TK_SHIFT]) * fault_f[o + TK_ARC_RADIUS]
-    race = fault_f[o + TK_RACE_RADIUS]
-    sign = fault_f[o + TK_SIGN]
-    return _spall_loss(arc, half, r_ball, race, sign, cap, profile, parameter)
+    rho1, race1, sign1 = (
+        fault_f[o + TK_ARC_RADIUS],
+        fault_f[o + TK_RACE_RADIUS],
+        fault_f[o + TK_SIGN],
+    )
+    o = FF_SIZE + TK_SIZE
+    a2, b2, c2, d2 = (
+        fault_f[o + TK_BALL_GAIN],
+        fault_f[o + TK_SHAFT_GAIN],
+        fault_f[o + TK_OFFSET],
+        fault_f[o + TK_SHIFT],
+    )
+    rho2, race2, sign2 = (
+        fault_f[o + TK_ARC_RADIUS],
+        fault_f[o + TK_RACE_RADIUS],
+        fault_f[o + TK_SIGN],
+    )
+    depth = 0.0
+    if n_tracks > 0 and (ball < 0 or k == ball):
+        depth = _track_loss(
+            a1, b1, c1, d1, rho1, race1, sign1, ball_angle, theta_out, half, r_ball, cap,
+            profile, parameter,
+        )  # fmt: skip
+        if n_tracks > 1:
+            depth += _track_loss(
+                a2, b2, c2, d2, rho2, race2, sign2, ball_angle, theta_out, half, r_ball, cap,
+                profile, parameter,
+            )  # fmt: skip
+        depth *= meets
+    return depth
 
 
 @njit(cache=True, inline="always")
@@ -237,38 +312,11 @@ def ball_fault_depth(
     """Contact loss of ball ``k`` of the faulty row [m] (Eqs. 16, 19 along the ball's path).
 
     The sum over the fault's contact tracks (:mod:`gearsim.model.fault_kinds`) of the spall
-    profile at each track's arc position; zero on a ball that does not carry a ball spall.
+    profile at each track's arc position; zero on a ball that does not carry a ball spall,
+    and on a pass that a wandering spin axis takes off the races.
     """
-    # Parameters first, branches after, one return: inlined into the time loop, an array
-    # read only on some paths keeps its reference count from being pruned (an atomic
-    # operation per use). So both track slots are evaluated; an unused one gives zero.
-    profile = fault_i[FI_PROFILE]
-    ball = fault_i[FI_BALL]
-    parameter = fault_f[FF_PROFILE_PARAMETER]
-    half = fault_f[FF_HALF_WIDTH]
-    r_ball = fault_f[FF_BALL_RADIUS]
-    cap = fault_f[FF_DEPTH_CAP]
-    first = _track_loss(
-        FF_SIZE, ball_angle, theta_out, fault_f, half, r_ball, cap, profile, parameter
-    )
-    second = _track_loss(
-        FF_SIZE + TK_SIZE, ball_angle, theta_out, fault_f, half, r_ball, cap, profile, parameter
-    )
-    spin = fault_f[FF_SPIN0] + fault_f[FF_SPIN_RATIO] * theta_out
-    # A ball spall on a wandering spin axis meets a race on a random share of its passes:
-    # the draw of the nearest pass (half revolution h; outer at even h, inner at odd h),
-    # read here, unconditionally, like every parameter above.
-    track = fault_f[FF_TRACK_PROBABILITY]
-    idx = FF_DRAWS + int(math.floor(spin / math.pi + 0.5) - fault_f[FF_TRACK_PASS0])
-    idx = min(max(idx, FF_DRAWS), fault_f.shape[0] - 1)
-    draw = fault_f[idx]
-    depth = 0.0
-    if ball < 0 or k == ball:
-        # A spall far narrower than a half turn meets one race at a time, so one draw
-        # decides; with a fixed axis (track 1) every pass meets.
-        on = 1.0 if track >= 1.0 or draw < track else 0.0
-        depth = (first + second) * on
-    return depth
+    meets = pass_meets_race(theta_out, fault_f)
+    return _contact_loss(k, ball_angle, theta_out, meets, fault_i, fault_f)
 
 
 @njit(cache=True, inline="always")
@@ -426,10 +474,11 @@ def _spall_depths(
         depth[j] = 0.0
     cage = bear_f[b, BF_CAGE_PHASE] + bear_f[b, BF_CAGE_RATIO] * theta
     first, count = _balls_near_spall(cage, theta, n_balls, fault_i, fault_f)
+    meets = pass_meets_race(theta, fault_f)
     for jj in range(first, first + count):
         j = jj % n_balls
         angle, _ = _ball_angle(b, j, theta, bear_i, bear_f, slip)
-        depth[j] = ball_fault_depth(j, angle, theta, fault_i, fault_f)
+        depth[j] = _contact_loss(j, angle, theta, meets, fault_i, fault_f)
 
 
 @njit(cache=True, inline="always")
