@@ -107,10 +107,6 @@ class ContactTrack:
         return slots
 
 
-UNUSED_TRACK = ContactTrack(0.0, 0.0, math.pi, 0.0, 1.0, 1.0, -1.0)
-"""An unused track slot: a contact that stays half a turn (pi m of arc) from its spall."""
-
-
 @dataclass(frozen=True)
 class PlacementContext:
     """What a kind's placement may use of the compiled machine.
@@ -236,15 +232,12 @@ def shaft_rotation_sign(config: SimulationConfig, bearing: int) -> float:
 
 
 def healthy_fault() -> tuple[np.ndarray, np.ndarray]:
-    """fault_i and fault_f without a fault: no tracks, a spin axis that keeps its track."""
+    """fault_i and fault_f without a fault: no tracks (the force field evaluates only the
+    first ``FI_N_TRACKS`` slots), a spin axis that keeps its track."""
     fault_i = np.zeros(kn.FI_SIZE, dtype=np.int64)
     fault_i[kn.FI_BALL] = -1
     fault_f = np.zeros(kn.FF_DRAWS)
     fault_f[kn.FF_TRACK_PROBABILITY] = 1.0
-    for t in range(kn.TK_MAX):
-        fault_f[kn.FF_SIZE + kn.TK_SIZE * t : kn.FF_SIZE + kn.TK_SIZE * (t + 1)] = (
-            UNUSED_TRACK.packed()
-        )
     return fault_i, fault_f
 
 
