@@ -30,10 +30,12 @@ from gearsim.config.base import FiniteFloat, Frozen, NonNegativeFloat, PositiveF
 
 __all__ = [
     "MAX_BEARINGS",
+    "NAME_PATTERN",
     "BodyConfig",
     "GearPairConfig",
     "MachineBearingConfig",
     "MachineConfig",
+    "Name",
     "ShaftConfig",
     "StationConfig",
     "TorsionalLinkConfig",
@@ -43,7 +45,9 @@ __all__ = [
 #: this many bearing slots (``gearsim.model.reduced_layout``).
 MAX_BEARINGS = 4
 
-Name = Annotated[str, Field(pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$")]
+NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_]{0,31}$"
+"""A name of a machine's part or of an accelerometer channel: letters, digits and underscores."""
+Name = Annotated[str, Field(pattern=NAME_PATTERN)]
 BearingName = Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_]{0,31}$")]
 
 

@@ -31,7 +31,7 @@ from gearsim.config.gearbox import (
     ToothFaultConfig,
     unsw_machine,
 )
-from gearsim.config.machine import MAX_BEARINGS, MachineConfig
+from gearsim.config.machine import MAX_BEARINGS, MachineConfig, Name
 from gearsim.errors import InvalidArgumentError
 
 if TYPE_CHECKING:
@@ -605,7 +605,7 @@ class ChannelConfig(Frozen):
 
     bearing: Annotated[int, Field(ge=1, le=4)]
     direction: Literal["vertical", "horizontal"] = "vertical"
-    name: Annotated[str, Field(pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$")] | None = None
+    name: Name | None = None
 
     @model_validator(mode="before")
     @classmethod
