@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cwru_benchmark import outcome
 from gearsim.diagnostics import bearing_preset, bearing_verdict
 from gearsim.io.recordings import read_recording
 from gearsim.learn import load_model, model_verdict, signal_features, train
@@ -49,20 +50,14 @@ def balanced(truth: list[str], pred: list[str], classes: tuple[str, ...] = FAULT
     return float(np.nanmean([recall(truth, pred, c) for c in classes]))
 
 
-def graded_right(row: dict, pred: str) -> bool:
-    """The CWRU benchmark's scoring (``cwru_benchmark.py``): right when the fault is named,
-    or, on a record that Smith & Randall (2015) grade not diagnosable (N), when no fault is
-    named (``none``, or the rule-based verdict's ``uncertain``)."""
-    no_name = pred in ("none", "uncertain")
-    return pred == row["fault"] or (row["sr2015_grade"].startswith("N") and no_name)
-
-
 def graded_balanced(results: list[dict], key: str) -> tuple[float, dict[str, str]]:
-    """Balanced accuracy over the faults with :func:`graded_right`, and each class's share."""
+    """Balanced accuracy over the faults scored as the CWRU benchmark scores
+    (``cwru_benchmark.outcome``: a record graded not diagnosable, N, is right when no fault
+    is named), and each class's share."""
     shares, recalls = {}, []
     for cls in FAULTS:
         sel = [r for r in results if r["fault"] == cls]
-        k = sum(graded_right(r, r[key]) for r in sel)
+        k = sum(outcome(r, r[key]) == "right" for r in sel)
         shares[cls] = f"{k} of {len(sel)}"
         recalls.append(k / len(sel))
     return float(np.mean(recalls)), shares
